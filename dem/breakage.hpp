@@ -1,0 +1,36 @@
+#pragma once
+// Breakage of breakable particles (DESIGN section 6): a particle breaks when the largest normal
+// contact force it feels exceeds its crushing force F_c = sigma d^2, sigma either the scene's
+// crushing strength sigma_c or, with a Weibull modulus m > 0, a strength drawn per particle from
+// the Weibull distribution P(sigma) = 1 - exp(-(sigma/sigma_c)^m), reproducibly from (seed, id).
+#include <cstdint>
+
+#include "dem/vec3.hpp"
+
+namespace dem {
+
+enum class BreakageCriterion { none, max_normal_force };
+
+struct BreakageParams {
+  BreakageCriterion criterion = BreakageCriterion::none;
+  double crushing_strength = 0.0;  // sigma_c [Pa]
+  double weibull_modulus = 0.0;    // m; 0 = every particle has sigma_c
+  std::uint64_t seed = 1;
+};
+
+struct BreakageEvent {
+  std::uint64_t id = 0;  // stable global id of the broken particle
+  double volume = 0.0;   // its solid volume [m^3], handed to the fines model
+  Vec3 position, velocity;
+  int material = 0;
+  double time = 0.0;      // simulation time at the end of the step in which it broke
+  double force = 0.0;     // the normal contact force that broke it [N]
+};
+
+// Crushing force of one particle of diameter d with global id `id`.
+double crushing_force(const BreakageParams& b, double diameter, std::uint64_t id);
+
+// Uniform deviate in (0, 1) from a 64-bit key (splitmix64), identical on every platform.
+double uniform_from_key(std::uint64_t key);
+
+}  // namespace dem

@@ -1,0 +1,370 @@
+#include "dem/dem_system.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "dem/contact_laws.hpp"
+
+namespace dem {
+
+System::System(std::vector<Material> materials, std::vector<Wall> walls, Parameters params)
+    : mats_(std::move(materials)), walls_(std::move(walls)), prm_(params), pairs_(mats_, params.young_scale) {
+  for (std::size_t m = 0; m < mats_.size(); ++m) validate_material(mats_[m], "dem::System");
+  for (const Wall& w : walls_)
+    if (w.material < 0 || w.material >= static_cast<int>(mats_.size()))
+      throw std::invalid_argument("wall '" + w.name + "': material id " + std::to_string(w.material) +
+                                  " out of range (0.." + std::to_string(mats_.size() - 1) + ")");
+  if (prm_.breakage.criterion == BreakageCriterion::max_normal_force && !(prm_.breakage.crushing_strength > 0.0))
+    throw std::invalid_argument("breakage: crushing_strength = " + std::to_string(prm_.breakage.crushing_strength) +
+                                " (accepted: > 0 Pa when the max_normal_force criterion is on)");
+}
+
+std::uint64_t System::add_particle(const ParticleInit& in) {
+  if (in.material < 0 || in.material >= static_cast<int>(mats_.size()))
+    throw std::invalid_argument("add_particle: material id " + std::to_string(in.material) + " out of range");
+  if (!(in.radius > 0.0)) throw std::invalid_argument("add_particle: radius must be > 0");
+  const std::uint64_t id = next_id_++;
+  const std::size_t k = p_.add(in, mats_[in.material].density, id);
+  if (in.breakable) p_.crush_force[k] = crushing_force(prm_.breakage, 2.0 * in.radius, id);
+  invalidate();
+  return id;
+}
+
+void System::invalidate() {
+  need_rebuild_ = true;
+  forces_valid_ = false;
+  checked_dt_ = -1.0;
+}
+
+std::int64_t System::slot_of(std::uint64_t id) const {
+  for (std::size_t i = 0; i < p_.size(); ++i)
+    if (p_.id[i] == id) return static_cast<std::int64_t>(i);
+  return -1;
+}
+
+TimeStepLimits System::time_step_limits() const {
+  std::vector<double> rmin(mats_.size(), 0.0);
+  for (std::size_t i = 0; i < p_.size(); ++i) {
+    double& r = rmin[p_.material[i]];
+    r = (r > 0.0) ? std::min(r, p_.radius[i]) : p_.radius[i];
+  }
+  std::vector<int> wm;
+  for (const Wall& w : walls_) wm.push_back(w.material);
+  return dem::time_step_limits(mats_, rmin, wm, prm_.young_scale, prm_.time_step);
+}
+
+double System::kinetic_energy() const {
+  double e = 0.0;
+  for (std::size_t i = 0; i < p_.size(); ++i)
+    e += 0.5 * (p_.mass[i] * norm2(p_.v[i]) + p_.inertia[i] * norm2(p_.omega[i]));
+  return e;
+}
+
+double System::solid_volume() const {
+  double s = 0.0;
+  for (std::size_t i = 0; i < p_.size(); ++i) s += p_.volume(i);
+  return s;
+}
+
+std::vector<BreakageEvent> System::take_breakage_events() {
+  std::vector<BreakageEvent> out;
+  out.swap(events_);
+  return out;
+}
+
+void System::rebuild() {
+  if (prm_.skin > 0.0) {
+    skin_ = prm_.skin;
+  } else {
+    double rmax = 0.0;
+    for (double r : p_.radius) rmax = std::max(rmax, r);
+    skin_ = 0.2 * rmax;
+  }
+  const bool sort = prm_.sort_every > 0 && nl_.builds > 0 && nl_.builds % prm_.sort_every == 0;
+  nl_.build(p_, walls_, skin_, sort, perm_);
+  need_rebuild_ = false;
+  stats_.neighbor_builds = nl_.builds;
+  stats_.pair_entries = nl_.pairs.entries();
+}
+
+void System::advance(int n_steps, double dt) {
+  for (int s = 0; s < n_steps; ++s) step(dt);
+}
+
+void System::step(double dt) {
+  if (prm_.check_time_step && dt != checked_dt_) {
+    check_time_step(dt, time_step_limits(), prm_.time_step);
+    checked_dt_ = dt;
+  }
+  if (need_rebuild_) rebuild();
+  if (!forces_valid_) compute_forces(0.0);  // forces at t without advancing contact histories
+
+  const std::int64_t n = static_cast<std::int64_t>(p_.size());
+  const double h = 0.5 * dt;
+  Vec3* __restrict x = p_.x.data();
+  Vec3* __restrict v = p_.v.data();
+  Vec3* __restrict w = p_.omega.data();
+  const Vec3* __restrict f = p_.force.data();
+  const Vec3* __restrict tq = p_.torque.data();
+  const Vec3* __restrict fe = p_.ext_force.data();
+  const Vec3* __restrict te = p_.ext_torque.data();
+  const double* __restrict im = p_.inv_mass.data();
+  const double* __restrict ii = p_.inv_inertia.data();
+  // velocity Verlet, first half kick + drift (spheres: isotropic inertia, no orientation needed)
+#pragma omp parallel for schedule(static)
+  for (std::int64_t i = 0; i < n; ++i) {
+    v[i] += (h * im[i]) * (f[i] + fe[i]);
+    w[i] += (h * ii[i]) * (tq[i] + te[i]);
+    x[i] += dt * v[i];
+  }
+  t_ += dt;
+  const double half_skin = 0.5 * skin_;
+  if (nl_.max_displacement2(p_) > half_skin * half_skin) rebuild();
+  compute_forces(dt);
+  apply_breakage();
+  // second half kick (slots may have been compacted by breakage: reload pointers)
+  const std::int64_t m = static_cast<std::int64_t>(p_.size());
+  v = p_.v.data();
+  w = p_.omega.data();
+  f = p_.force.data();
+  tq = p_.torque.data();
+  fe = p_.ext_force.data();
+  te = p_.ext_torque.data();
+  im = p_.inv_mass.data();
+  ii = p_.inv_inertia.data();
+#pragma omp parallel for schedule(static)
+  for (std::int64_t i = 0; i < m; ++i) {
+    v[i] += (h * im[i]) * (f[i] + fe[i]);
+    w[i] += (h * ii[i]) * (tq[i] + te[i]);
+  }
+  ++stats_.steps;
+}
+
+void System::compute_forces(double dt) {
+  switch (prm_.rolling) {
+    case RollingModel::none: compute_forces_impl<RollingModel::none>(dt); break;
+    case RollingModel::epsd2: compute_forces_impl<RollingModel::epsd2>(dt); break;
+    case RollingModel::cdt: compute_forces_impl<RollingModel::cdt>(dt); break;
+  }
+  forces_valid_ = true;
+}
+
+// Force evaluation. Rows (particles) are split into one contiguous block per thread, balanced
+// by work. A thread owns the force/torque of its block: it writes pair reactions on j directly
+// when j is in its block and otherwise appends them to its spill list; after a barrier every
+// thread applies, in thread order, the spills that target its block. Each sum is therefore
+// accumulated in an order fixed by the list and the thread count: no races, no atomics, and
+// bitwise-reproducible runs for a given thread count.
+template <RollingModel R>
+void System::compute_forces_impl(double dt) {
+  const std::int64_t n = static_cast<std::int64_t>(p_.size());
+  const int nthreads = omp_get_max_threads();
+  const int nw = static_cast<int>(walls_.size());
+  spill_.resize(nthreads);
+  wall_force_thread_.assign(static_cast<std::size_t>(nthreads) * nw, Vec3{});
+  wall_count_thread_.assign(static_cast<std::size_t>(nthreads) * nw, 0);
+  contacts_thread_.assign(nthreads, 0);
+  std::vector<std::uint8_t> wall_on(nw);
+  for (int k = 0; k < nw; ++k) wall_on[k] = walls_[k].active_at(t_) ? 1 : 0;
+
+  // block boundaries: cost(i) = pair entries + wall entries + 2 per particle before row i
+  const ContactList& PL = nl_.pairs;
+  const ContactList& WL = nl_.wall_contacts;
+  std::vector<std::int64_t> bnd(nthreads + 1, n);
+  bnd[0] = 0;
+  {
+    auto cost = [&](std::int64_t i) {
+      return static_cast<double>(PL.offset[i]) + WL.offset[i] + 2.0 * static_cast<double>(i);
+    };
+    const double total = cost(n);
+    std::int64_t i = 0;
+    for (int t = 1; t < nthreads; ++t) {
+      const double target = total * t / nthreads;
+      while (i < n && cost(i) < target) ++i;
+      bnd[t] = i;
+    }
+  }
+
+  const Vec3* __restrict x = p_.x.data();
+  const Vec3* __restrict v = p_.v.data();
+  const Vec3* __restrict om = p_.omega.data();
+  const double* __restrict rad = p_.radius.data();
+  const double* __restrict mass = p_.mass.data();
+  const int* __restrict mat = p_.material.data();
+  Vec3* __restrict F = p_.force.data();
+  Vec3* __restrict TQ = p_.torque.data();
+  double* __restrict FNM = p_.fn_max.data();
+  const std::uint32_t* __restrict poff = PL.offset.data();
+  const std::int32_t* __restrict pj = PL.other.data();
+  Vec3* __restrict pshear = nl_.pairs.shear.data();
+  Vec3* __restrict proll = nl_.pairs.roll.data();
+  const std::uint32_t* __restrict woff = WL.offset.data();
+  const std::int32_t* __restrict wk = WL.other.data();
+  Vec3* __restrict wshear = nl_.wall_contacts.shear.data();
+  Vec3* __restrict wroll = nl_.wall_contacts.roll.data();
+  const PairProperties* __restrict pt = pairs_.data();
+  const int nm = pairs_.size();
+  const Vec3 g = prm_.gravity;
+  const Wall* walls = walls_.data();
+
+#pragma omp parallel num_threads(nthreads)
+  {
+    const int t = omp_get_thread_num();
+    const std::int64_t lo = bnd[t], hi = bnd[t + 1];
+    std::vector<Spill>& spill = spill_[t];
+    spill.clear();
+    Vec3* wf = wall_force_thread_.data() + static_cast<std::size_t>(t) * nw;
+    int* wc = wall_count_thread_.data() + static_cast<std::size_t>(t) * nw;
+    std::size_t ncontact = 0;
+    for (std::int64_t i = lo; i < hi; ++i) {
+      F[i] = mass[i] * g;
+      TQ[i] = Vec3{};
+      FNM[i] = 0.0;
+    }
+    for (std::int64_t i = lo; i < hi; ++i) {
+      const Vec3 xi = x[i], vi = v[i], wi = om[i];
+      const double ri = rad[i], mi = mass[i];
+      const PairProperties* __restrict row = pt + mat[i] * nm;
+      Vec3 fi{}, ti{};
+      double fmi = 0.0;
+      for (std::uint32_t e = poff[i]; e < poff[i + 1]; ++e) {
+        const std::int32_t j = pj[e];
+        const Vec3 d = xi - x[j];
+        const double r2 = norm2(d);
+        const double rj = rad[j];
+        const double rs = ri + rj;
+        if (r2 >= rs * rs) {
+          if (pshear[e].x != 0.0 || pshear[e].y != 0.0 || pshear[e].z != 0.0) pshear[e] = Vec3{};
+          if constexpr (R == RollingModel::epsd2) proll[e] = Vec3{};
+          continue;
+        }
+        ++ncontact;
+        const double r = std::sqrt(r2);
+        const Vec3 nrm = d * (1.0 / r);
+        const double dn = rs - r;
+        const PairProperties& pp = row[mat[j]];
+        const double mj = mass[j];
+        const double reff = ri * rj / rs;
+        const double meff = mi * mj / (mi + mj);
+        const Vec3 vj = v[j], wj = om[j];
+        const Vec3 vr = vi - vj;
+        const double vn = dot(vr, nrm);
+        const NormalContact c = hertz_normal(pp.y_eff, pp.g_eff, pp.gn_coef, pp.gt_coef, reff, meff, dn, vn);
+        const double cri = ri - 0.5 * dn, crj = rj - 0.5 * dn;
+        const Vec3 wr = cri * wi + crj * wj;
+        const Vec3 vtr = vr - vn * nrm - cross(wr, nrm);
+        const Vec3 ft = tangential_history(pshear[e], vtr, nrm, dt, c.kt, c.gamma_t, pp.friction, c.fn);
+        const Vec3 fij = c.fn * nrm + ft;
+        const Vec3 tor = cross(nrm, ft);
+        Vec3 ti_c = -cri * tor, tj_c = -crj * tor;
+        if constexpr (R == RollingModel::epsd2) {
+          const Vec3 m = rolling_epsd2(proll[e], wi - wj, nrm, dt, c.kt, reff, pp.rolling_friction, c.fn);
+          ti_c += m;
+          tj_c -= m;
+        } else if constexpr (R == RollingModel::cdt) {
+          const Vec3 m = rolling_cdt(wi - wj, nrm, reff, pp.rolling_friction, c.fn_elastic);
+          ti_c += m;
+          tj_c -= m;
+        }
+        fi += fij;
+        ti += ti_c;
+        fmi = std::max(fmi, c.fn);
+        if (j < hi) {
+          F[j] -= fij;
+          TQ[j] += tj_c;
+          FNM[j] = std::max(FNM[j], c.fn);
+        } else {
+          spill.push_back({j, c.fn, -fij, tj_c});
+        }
+      }
+      // walls: rigid, immobile; R* = r_i, m* = m_i
+      for (std::uint32_t e = woff[i]; e < woff[i + 1]; ++e) {
+        const int k = wk[e];
+        WallPoint wp;
+        if (!wall_on[k] || !wall_closest(walls[k], xi, ri, wp) || wp.dist >= ri) {
+          wshear[e] = Vec3{};
+          if constexpr (R == RollingModel::epsd2) wroll[e] = Vec3{};
+          continue;
+        }
+        ++ncontact;
+        const Vec3 nrm = wp.n;
+        const double dn = ri - wp.dist;
+        const PairProperties& pp = row[walls[k].material];
+        const double vn = dot(vi, nrm);
+        const NormalContact c = hertz_normal(pp.y_eff, pp.g_eff, pp.gn_coef, pp.gt_coef, ri, mi, dn, vn);
+        const double cri = ri - 0.5 * dn;
+        const Vec3 vtr = vi - vn * nrm - cross(cri * wi, nrm);
+        const Vec3 ft = tangential_history(wshear[e], vtr, nrm, dt, c.kt, c.gamma_t, pp.friction, c.fn);
+        const Vec3 fw = c.fn * nrm + ft;
+        ti -= cri * cross(nrm, ft);
+        if constexpr (R == RollingModel::epsd2) {
+          ti += rolling_epsd2(wroll[e], wi, nrm, dt, c.kt, ri, pp.rolling_friction, c.fn);
+        } else if constexpr (R == RollingModel::cdt) {
+          ti += rolling_cdt(wi, nrm, ri, pp.rolling_friction, c.fn_elastic);
+        }
+        fi += fw;
+        fmi = std::max(fmi, c.fn);
+        wf[k] -= fw;
+        ++wc[k];
+      }
+      F[i] += fi;
+      TQ[i] += ti;
+      FNM[i] = std::max(FNM[i], fmi);
+    }
+    contacts_thread_[t] = ncontact;
+#pragma omp barrier
+    for (int s = 0; s < nthreads; ++s) {
+      for (const Spill& sp : spill_[s]) {
+        if (sp.j < lo || sp.j >= hi) continue;
+        F[sp.j] += sp.f;
+        TQ[sp.j] += sp.t;
+        FNM[sp.j] = std::max(FNM[sp.j], sp.fn);
+      }
+    }
+  }
+
+  std::size_t nc = 0;
+  for (int t = 0; t < nthreads; ++t) nc += contacts_thread_[t];
+  stats_.contacts = nc;
+  for (int k = 0; k < nw; ++k) {
+    Vec3 s{};
+    int c = 0;
+    for (int t = 0; t < nthreads; ++t) {
+      s += wall_force_thread_[static_cast<std::size_t>(t) * nw + k];
+      c += wall_count_thread_[static_cast<std::size_t>(t) * nw + k];
+    }
+    walls_[k].force = s;
+    walls_[k].contacts = c;
+    walls_[k].impulse += dt * s;
+  }
+}
+
+void System::apply_breakage() {
+  if (prm_.breakage.criterion == BreakageCriterion::none) return;
+  const std::size_t n = p_.size();
+  std::vector<std::uint8_t> keep;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!p_.breakable[i] || !(p_.fn_max[i] > p_.crush_force[i])) continue;
+    if (keep.empty()) keep.assign(n, 1);
+    keep[i] = 0;
+    BreakageEvent e;
+    e.id = p_.id[i];
+    e.volume = p_.volume(i);
+    e.position = p_.x[i];
+    e.velocity = p_.v[i];
+    e.material = p_.material[i];
+    e.time = t_;
+    e.force = p_.fn_max[i];
+    broken_volume_ += e.volume;
+    if (listener_) listener_(e);
+    events_.push_back(e);
+  }
+  if (keep.empty()) return;
+  const std::vector<std::int64_t> new_of_old = p_.compact(keep);
+  nl_.compact(new_of_old);
+}
+
+}  // namespace dem
