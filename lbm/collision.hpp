@@ -1,0 +1,57 @@
+#pragma once
+// Collision operators with Guo forcing (DESIGN 5.2), acting in place on shifted populations.
+// Guo et al. (2002): u = (j + F/2)/rho and the source
+//   S_i = w_i [3 (c_i - u).F + 9 (c_i.u)(c_i.F)],
+// split for TRT into its even part S_i^+ = w_i [9 (c_i.u)(c_i.F) - 3 u.F] and odd part S_i^- = 3 w_i c_i.F.
+// BGK:  s_i <- s_i - w (s_i - s_i^eq) + (1 - w/2) S_i.
+// TRT (Ginzburg 2008): even/odd parts relax with w+ and w-, tied by the magic parameter
+//   Lambda = (1/w+ - 1/2)(1/w- - 1/2); Lambda = 3/16 puts half-way bounce-back walls exactly
+//   for Poiseuille flow.
+#include "lbm/d3q19.hpp"
+
+namespace lbm {
+
+enum class CollisionModel { bgk, trt };
+
+struct BGK {
+  template <class T>
+  static inline void collide(T* s, const T* seq, T omega, const T* u, const T* F) {
+    using namespace d3q19;
+    const T uF = u[0] * F[0] + u[1] * F[1] + u[2] * F[2];
+    const T kf = T(1) - T(0.5) * omega;
+#pragma GCC unroll 19
+    for (int i = 0; i < Q; ++i) {
+      const T cu = T(c[i][0]) * u[0] + T(c[i][1]) * u[1] + T(c[i][2]) * u[2];
+      const T cF = T(c[i][0]) * F[0] + T(c[i][1]) * F[1] + T(c[i][2]) * F[2];
+      const T S = T(w[i]) * (T(3) * (cF - uF) + T(9) * cu * cF);
+      s[i] = s[i] - omega * (s[i] - seq[i]) + kf * S;
+    }
+  }
+};
+
+struct TRT {
+  double magic = 3.0 / 16.0;
+  template <class T>
+  inline void collide(T* s, const T* seq, T omega_p, const T* u, const T* F) const {
+    using namespace d3q19;
+    const T omega_m = T(1) / (T(0.5) + T(magic) / (T(1) / omega_p - T(0.5)));
+    const T uF = u[0] * F[0] + u[1] * F[1] + u[2] * F[2];
+    const T kp = T(1) - T(0.5) * omega_p, km = T(1) - T(0.5) * omega_m;
+    s[0] = s[0] - omega_p * (s[0] - seq[0]) + kp * T(w[0]) * T(-3) * uF;
+#pragma GCC unroll 9
+    for (int i = 1; i <= 9; ++i) {
+      const int o = i + 9;
+      const T cu = T(c[i][0]) * u[0] + T(c[i][1]) * u[1] + T(c[i][2]) * u[2];
+      const T cF = T(c[i][0]) * F[0] + T(c[i][1]) * F[1] + T(c[i][2]) * F[2];
+      const T Sp = T(w[i]) * (T(9) * cu * cF - T(3) * uF);
+      const T Sm = T(w[i]) * T(3) * cF;
+      const T np = T(0.5) * ((s[i] + s[o]) - (seq[i] + seq[o]));
+      const T nm = T(0.5) * ((s[i] - s[o]) - (seq[i] - seq[o]));
+      const T dp = -omega_p * np + kp * Sp, dm = -omega_m * nm + km * Sm;
+      s[i] = s[i] + dp + dm;
+      s[o] = s[o] + dp - dm;
+    }
+  }
+};
+
+}  // namespace lbm

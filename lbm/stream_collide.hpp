@@ -1,0 +1,105 @@
+#pragma once
+// The fused pull stream-collide kernel of the plain fluid core (DESIGN 3, 5.1-5.2).
+// Buffers hold post-collision populations at their cell of origin; a cell pulls
+// s_i(x) = src_i(x - c_i), forms moments with the Guo half-force shift, relaxes and writes dst_i(x).
+// Boundaries were applied beforehand by filling the ghost/solid source entries (periodic copy,
+// bounce-back), so the loop body has no flags and no branches. Cells are visited as spans of
+// consecutive fluid cells along x; every policy (collision, relaxation, force) is a template
+// parameter chosen once per scene.
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include <omp.h>
+
+#include "lbm/d3q19.hpp"
+#include "lbm/equilibrium.hpp"
+#include "lbm/grid.hpp"
+#include "lbm/populations.hpp"
+#include "lbm/streaming_store.hpp"
+
+namespace lbm {
+
+struct Span {
+  std::size_t start;   // linear index of the first cell
+  std::uint32_t length;
+};
+
+// One [Q][max_len] row buffer per thread, allocated once by the solver.
+template <class T>
+struct RowScratch {
+  std::size_t max_len = 0;
+  std::vector<T> data;  // threads * Q * max_len
+  std::size_t stride = 0;
+  void allocate(int threads, std::size_t len) {
+    max_len = len;
+    // rows staggered by 3 cache lines so the 19 row streams do not alias in the L1 sets
+    stride = ((len * sizeof(T) + 63) / 64 * 64 + 192) / sizeof(T);
+    data.assign(std::size_t(threads) * d3q19::Q * stride + 4096 / sizeof(T), T(0));
+  }
+  T* row(int thread, int i) {
+    return data.data() + 4096 / sizeof(T) * std::size_t(thread) + (std::size_t(thread) * d3q19::Q + std::size_t(i)) * stride;
+  }
+};
+
+template <class T, class Collision, class Relax, class Force>
+void stream_collide(const Grid& g, const Populations<T>& src, Populations<T>& dst, const std::vector<Span>& spans,
+                    const Collision& col, const Relax& relax, const Force& force, RowScratch<T>& scratch,
+                    bool streaming_stores) {
+  using namespace d3q19;
+  const std::size_t nspans = spans.size();
+#pragma omp parallel
+  {
+    // Thread-private copies: the compiler must see that stores cannot change these pointers,
+    // or it falls back to gathers.
+    const int tid = omp_get_thread_num();
+    const Collision col_t = col;
+    const Relax relax_t = relax;
+    const Force force_t = force;
+    std::ptrdiff_t pull[Q];
+    const T* in[Q];
+    T* buf[Q];
+    T* out[Q];
+    for (int i = 0; i < Q; ++i) {
+      pull[i] = -g.offset(c[i][0], c[i][1], c[i][2]);
+      in[i] = src[i];
+      buf[i] = scratch.row(tid, i);
+      out[i] = dst[i];
+    }
+#pragma omp for schedule(static)
+    for (std::size_t sp = 0; sp < nspans; ++sp) {
+      const std::size_t base = spans[sp].start;
+      const std::size_t n = spans[sp].length;
+      const T* row_in[Q];
+      for (int i = 0; i < Q; ++i) row_in[i] = in[i] + (std::ptrdiff_t(base) + pull[i]);
+#pragma GCC ivdep
+      for (std::size_t k = 0; k < n; ++k) {
+        const std::size_t cell = base + k;
+        T s[Q], seq[Q], j[3], u[3], F[3], drho;
+#pragma GCC unroll 19
+        for (int i = 0; i < Q; ++i) s[i] = row_in[i][k];
+        moments(s, drho, j);
+        const T rho = T(1) + drho;
+        force_t(cell, rho, F);
+        const T inv_rho = T(1) / rho;
+        u[0] = (j[0] + T(0.5) * F[0]) * inv_rho;
+        u[1] = (j[1] + T(0.5) * F[1]) * inv_rho;
+        u[2] = (j[2] + T(0.5) * F[2]) * inv_rho;
+        equilibrium_shifted(drho, rho, u, seq);
+        const T omega = relax_t(cell, s, seq, rho, u, F);
+        col_t.collide(s, seq, omega, u, F);
+#pragma GCC unroll 19
+        for (int i = 0; i < Q; ++i) buf[i][k] = s[i];
+      }
+      if (streaming_stores) {
+        for (int i = 0; i < Q; ++i) stream_store(out[i] + base, buf[i], n);
+      } else {
+        for (int i = 0; i < Q; ++i)
+          for (std::size_t k = 0; k < n; ++k) out[i][base + k] = buf[i][k];
+      }
+    }
+    stream_fence();
+  }
+}
+
+}  // namespace lbm
