@@ -71,17 +71,27 @@ inline Vec3 tangential_history(Vec3& shear, Vec3 vtr, Vec3 n, double dt, double 
 }
 
 // Rolling resistance EPSD2 (LIGGGHTS rolling_model_epsd2, Wensrich & Katterfeld 2012): an elastic
-// spring on the tangential part of the relative rotation, kr = kt R*^2, plastic limit mu_r R* |Fn|,
-// no dashpot. w_rel = omega_i - omega_j (omega_i for a wall). Updates the stored torque `r_torque`
-// and returns the torque on i (j receives the opposite).
+// spring on the tangential part of the relative rotation, kr = kt R*^2, plastic limit mu_r R* |Fn|.
+// w_rel = omega_i - omega_j (omega_i for a wall). Updates the stored spring torque `r_torque` and
+// returns the torque on i (j receives the opposite).
+// LIGGGHTS' EPSD2 has no dashpot (c_r = 0). Undamped, the relative rolling mode of two touching
+// spheres is pumped parametrically by normal oscillations (kr varies with dn; seen as growing
+// rotational jitter in resting columns), so an optional viscous part of the EPSD model is
+// offered: M_d = -c_r w_t while the spring is below its limit, c_r = eta_r 2 sqrt(I_r kr),
+// I_r = 1 / (1/(1.4 m_i r_i^2) + 1/(1.4 m_j r_j^2)) (Wensrich & Katterfeld 2012, eq. 9-10;
+// LIGGGHTS rolling_model_epsd). Pass c_r = 0 for LIGGGHTS' EPSD2.
 inline Vec3 rolling_epsd2(Vec3& r_torque, Vec3 w_rel, Vec3 n, double dt, double kt, double r_eff, double mu_r,
-                          double fn) {
+                          double fn, double c_r_over_sqrt_kr = 0.0) {
   const Vec3 wt = w_rel - dot(w_rel, n) * n;
-  r_torque += wt * (dt * kt * r_eff * r_eff);
+  const double kr = kt * r_eff * r_eff;
+  r_torque += wt * (dt * kr);
   const double mag2 = norm2(r_torque);
   const double lim = std::fabs(fn) * r_eff * mu_r;
-  if (mag2 > lim * lim) r_torque *= lim / std::sqrt(mag2);
-  return -r_torque;
+  if (mag2 > lim * lim) {
+    r_torque *= lim / std::sqrt(mag2);
+    return -r_torque;
+  }
+  return -r_torque - (c_r_over_sqrt_kr * std::sqrt(kr)) * wt;
 }
 
 // Rolling resistance CDT, constant directional torque (LIGGGHTS rolling_model_cdt, Zhou et al.

@@ -90,20 +90,25 @@ void System::rebuild() {
   stats_.pair_entries = nl_.pairs.entries();
 }
 
-void System::advance(int n_steps, double dt) {
-  for (int s = 0; s < n_steps; ++s) step(dt);
-}
-
-void System::step(double dt) {
+void System::begin_step(double dt) {
   if (prm_.check_time_step && dt != checked_dt_) {
     check_time_step(dt, time_step_limits(), prm_.time_step);
     checked_dt_ = dt;
   }
   if (need_rebuild_) rebuild();
   if (!forces_valid_) compute_forces(0.0);  // forces at t without advancing contact histories
+}
 
+// After the drift: forces at t + dt, then breakage.
+void System::finish_step(double dt) {
+  t_ += dt;
+  compute_forces(dt);
+  apply_breakage();
+  ++stats_.steps;
+}
+
+double System::kick_drift(double kick, double drift) {
   const std::int64_t n = static_cast<std::int64_t>(p_.size());
-  const double h = 0.5 * dt;
   Vec3* __restrict x = p_.x.data();
   Vec3* __restrict v = p_.v.data();
   Vec3* __restrict w = p_.omega.data();
@@ -113,34 +118,46 @@ void System::step(double dt) {
   const Vec3* __restrict te = p_.ext_torque.data();
   const double* __restrict im = p_.inv_mass.data();
   const double* __restrict ii = p_.inv_inertia.data();
-  // velocity Verlet, first half kick + drift (spheres: isotropic inertia, no orientation needed)
-#pragma omp parallel for schedule(static)
+  const std::vector<Vec3>& xb = nl_.positions_at_build();
+  if (static_cast<std::int64_t>(xb.size()) != n) need_rebuild_ = true;
+  const Vec3* __restrict x0 = xb.data();
+  const bool track = !need_rebuild_;
+  double dmax = 0.0;
+  // velocity Verlet for spheres (isotropic inertia: no orientation needed); the external force
+  // (e.g. fluid) is added here, so a value set between steps acts from the next kick on
+  const int nt = threads_for(p_.size());
+#pragma omp parallel for schedule(static) reduction(max : dmax) num_threads(nt)
   for (std::int64_t i = 0; i < n; ++i) {
-    v[i] += (h * im[i]) * (f[i] + fe[i]);
-    w[i] += (h * ii[i]) * (tq[i] + te[i]);
-    x[i] += dt * v[i];
+    v[i] += (kick * im[i]) * (f[i] + fe[i]);
+    w[i] += (kick * ii[i]) * (tq[i] + te[i]);
+    if (drift != 0.0) {
+      x[i] += drift * v[i];
+      if (track) dmax = std::max(dmax, norm2(x[i] - x0[i]));
+    }
   }
-  t_ += dt;
-  const double half_skin = 0.5 * skin_;
-  if (nl_.max_displacement2(p_) > half_skin * half_skin) rebuild();
-  compute_forces(dt);
-  apply_breakage();
-  // second half kick (slots may have been compacted by breakage: reload pointers)
-  const std::int64_t m = static_cast<std::int64_t>(p_.size());
-  v = p_.v.data();
-  w = p_.omega.data();
-  f = p_.force.data();
-  tq = p_.torque.data();
-  fe = p_.ext_force.data();
-  te = p_.ext_torque.data();
-  im = p_.inv_mass.data();
-  ii = p_.inv_inertia.data();
-#pragma omp parallel for schedule(static)
-  for (std::int64_t i = 0; i < m; ++i) {
-    v[i] += (h * im[i]) * (f[i] + fe[i]);
-    w[i] += (h * ii[i]) * (tq[i] + te[i]);
+  return track ? dmax : 1e300;
+}
+
+void System::step(double dt) { advance(1, dt); }
+
+int System::threads_for(std::size_t n) const {
+  const std::size_t per = static_cast<std::size_t>(std::max(1, prm_.min_particles_per_thread));
+  return static_cast<int>(std::clamp<std::size_t>(n / per, 1, static_cast<std::size_t>(omp_get_max_threads())));
+}
+
+// Velocity Verlet. Inside one call the closing half kick of a step and the opening half kick of
+// the next are fused into one pass (same forces, same external force): one loop over the
+// particles per step besides the force evaluation.
+void System::advance(int n_steps, double dt) {
+  if (n_steps <= 0) return;
+  begin_step(dt);
+  const double h = 0.5 * dt;
+  for (int s = 0; s < n_steps; ++s) {
+    const double d2 = kick_drift(s == 0 ? h : dt, dt);
+    if (d2 > 0.25 * skin_ * skin_) rebuild();
+    finish_step(dt);
   }
-  ++stats_.steps;
+  kick_drift(h, 0.0);
 }
 
 void System::compute_forces(double dt) {
@@ -161,7 +178,7 @@ void System::compute_forces(double dt) {
 template <RollingModel R>
 void System::compute_forces_impl(double dt) {
   const std::int64_t n = static_cast<std::int64_t>(p_.size());
-  const int nthreads = omp_get_max_threads();
+  const int nthreads = threads_for(p_.size());
   const int nw = static_cast<int>(walls_.size());
   spill_.resize(nthreads);
   wall_force_thread_.assign(static_cast<std::size_t>(nthreads) * nw, Vec3{});
@@ -209,6 +226,7 @@ void System::compute_forces_impl(double dt) {
   const int nm = pairs_.size();
   const Vec3 g = prm_.gravity;
   const Wall* walls = walls_.data();
+  const double eta_r2 = 2.0 * prm_.rolling_damping;
 
 #pragma omp parallel num_threads(nthreads)
   {
@@ -261,7 +279,9 @@ void System::compute_forces_impl(double dt) {
         const Vec3 tor = cross(nrm, ft);
         Vec3 ti_c = -cri * tor, tj_c = -crj * tor;
         if constexpr (R == RollingModel::epsd2) {
-          const Vec3 m = rolling_epsd2(proll[e], wi - wj, nrm, dt, c.kt, reff, pp.rolling_friction, c.fn);
+          const double ir = 1.0 / (1.0 / (1.4 * mi * ri * ri) + 1.0 / (1.4 * mj * rj * rj));
+          const Vec3 m = rolling_epsd2(proll[e], wi - wj, nrm, dt, c.kt, reff, pp.rolling_friction, c.fn,
+                                       eta_r2 * std::sqrt(ir));
           ti_c += m;
           tj_c -= m;
         } else if constexpr (R == RollingModel::cdt) {
@@ -301,7 +321,8 @@ void System::compute_forces_impl(double dt) {
         const Vec3 fw = c.fn * nrm + ft;
         ti -= cri * cross(nrm, ft);
         if constexpr (R == RollingModel::epsd2) {
-          ti += rolling_epsd2(wroll[e], wi, nrm, dt, c.kt, ri, pp.rolling_friction, c.fn);
+          ti += rolling_epsd2(wroll[e], wi, nrm, dt, c.kt, ri, pp.rolling_friction, c.fn,
+                              eta_r2 * std::sqrt(1.4 * mi * ri * ri));
         } else if constexpr (R == RollingModel::cdt) {
           ti += rolling_cdt(wi, nrm, ri, pp.rolling_friction, c.fn_elastic);
         }

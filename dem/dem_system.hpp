@@ -32,9 +32,14 @@ enum class RollingModel { none, epsd2, cdt };
 struct Parameters {
   Vec3 gravity{0.0, 0.0, -9.81};
   RollingModel rolling = RollingModel::none;  // off unless the scene asks
+  // EPSD2 viscous damping ratio eta_r (0 = LIGGGHTS EPSD2, spring only; see rolling_epsd2)
+  double rolling_damping = 0.0;
   double young_scale = 1.0;  // multiplies every Young's modulus (documented accuracy/time trade)
   double skin = 0.0;         // Verlet skin [m]; <= 0: 0.1 x the largest particle diameter
   int sort_every = 20;       // spatial sort every n-th neighbour rebuild (0: never reorder slots)
+  // Threads used = min(omp_get_max_threads(), n / min_particles_per_thread), at least 1: small
+  // systems run serially (fork/join would cost more than the work).
+  int min_particles_per_thread = 2000;
   bool check_time_step = true;
   TimeStepPolicy time_step;
   BreakageParams breakage;
@@ -95,6 +100,12 @@ class System {
   void compute_forces_impl(double dt);
   void rebuild();
   void apply_breakage();
+  void begin_step(double dt);
+  void finish_step(double dt);
+  // v += kick dt a; x += drift dt v (drift may be 0); returns the largest squared displacement
+  // since the last list build (one pass, one parallel region).
+  double kick_drift(double kick, double drift);
+  int threads_for(std::size_t n) const;
 
   std::vector<Material> mats_;
   std::vector<Wall> walls_;

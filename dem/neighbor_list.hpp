@@ -34,6 +34,8 @@ class NeighborLists {
   void compact(const std::vector<std::int64_t>& new_of_old);
   // Largest displacement squared of any particle since the last build.
   double max_displacement2(const Particles& p) const;
+  // Positions at the last build (for fused integrate-and-check loops).
+  const std::vector<Vec3>& positions_at_build() const { return x_at_build_; }
 
   ContactList pairs;
   ContactList wall_contacts;

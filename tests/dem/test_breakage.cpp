@@ -1,0 +1,91 @@
+// Breakage: the right particles break (max normal contact force above F_c = sigma_c d^2), they
+// are removed in the same step and reported, and solid + broken volume stays constant.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <set>
+
+#include "dem/breakage.hpp"
+#include "dem/contact_laws.hpp"
+#include "dem/material.hpp"
+#include "dem_test_util.hpp"
+
+TEST(Breakage, HitParticlesBreakOthersSurvive) {
+  // Table 1 materials at their real stiffness; 4 breakable grains on the bed, two are hit
+  // by falling coarse spheres at 2 m/s, two are not.
+  const auto mats = dem::load_materials(std::string(DEBRIS_SOURCE_DIR) + "/data/materials/table1.toml");
+  const int U = static_cast<int>(dem::material_index(mats, "unbreakable"));
+  const int B = static_cast<int>(dem::material_index(mats, "breakable"));
+  const int W = static_cast<int>(dem::material_index(mats, "wall"));
+  const double rb = 0.006, ru = 0.01, v0 = 2.0;
+  // peak force of the hit (analytic Hertz, coarse on grain) to place sigma_c between the
+  // static load of a grain (~0.02 N) and the impact
+  const dem::PairTable pt(mats);
+  const double mb = mats[B].density * 4.0 / 3.0 * std::numbers::pi * rb * rb * rb;
+  const double mu_ = mats[U].density * 4.0 / 3.0 * std::numbers::pi * ru * ru * ru;
+  const double f_hit = dem::hertz_peak_force(mb * mu_ / (mb + mu_), rb * ru / (rb + ru), pt(U, B).y_eff, v0);
+  dem::Parameters prm;
+  prm.breakage.criterion = dem::BreakageCriterion::max_normal_force;
+  prm.breakage.crushing_strength = 0.2 * f_hit / (4 * rb * rb);  // F_c = 0.2 F_hit
+  prm.time_step.expected_impact_speed = v0;
+  prm.sort_every = 1;
+  dem::System s(mats, {dem::make_plane("bed", {0, 0, 0}, {0, 0, 1}, W)}, prm);
+  std::vector<std::uint64_t> grains;
+  for (int k = 0; k < 4; ++k) grains.push_back(s.add_particle({{0.05 * k, 0, rb}, rb, B, true}));
+  for (int k : {0, 2}) s.add_particle({{0.05 * k, 0, 2 * rb + ru + 1e-4}, ru, U, false, {0, 0, -v0}});
+  const double v_total = s.solid_volume();
+  std::set<std::uint64_t> broken;
+  std::size_t heard = 0;
+  s.set_breakage_listener([&](const dem::BreakageEvent&) { ++heard; });
+  for (int k = 0; k < 3000; ++k) {
+    s.step(2e-7);
+    for (const dem::BreakageEvent& e : s.take_breakage_events()) {
+      broken.insert(e.id);
+      EXPECT_NEAR(e.volume, 4.0 / 3.0 * std::numbers::pi * rb * rb * rb, 1e-18);
+      EXPECT_NEAR(e.position.z, rb, 0.1 * rb);
+      EXPECT_GT(e.force, 0.2 * f_hit);
+      EXPECT_EQ(s.slot_of(e.id), -1);  // removed in the same step
+    }
+    EXPECT_NEAR(s.solid_volume() + s.broken_volume(), v_total, 1e-15 * v_total);
+  }
+  EXPECT_EQ(broken, (std::set<std::uint64_t>{grains[0], grains[2]}));
+  EXPECT_EQ(heard, 2u);
+  EXPECT_EQ(s.particles().size(), 4u);
+  EXPECT_NEAR(s.broken_volume(), 2 * 4.0 / 3.0 * std::numbers::pi * rb * rb * rb, 1e-18);
+  // the coarse spheres then fall onto the bed where the grains were
+  s.advance(20000, 2e-7);
+  for (std::size_t i = 0; i < s.particles().size(); ++i) {
+    if (!s.particles().breakable[i]) EXPECT_LT(s.particles().x[i].z, 2 * rb + ru - 1e-4);
+  }
+}
+
+TEST(Breakage, WeibullStrengthsReproducible) {
+  dem::BreakageParams b;
+  b.criterion = dem::BreakageCriterion::max_normal_force;
+  b.crushing_strength = 1e6;
+  b.weibull_modulus = 3.0;
+  b.seed = 42;
+  const double d = 0.012;
+  double mean = 0, mean2 = 0;
+  const int n = 20000;
+  for (int i = 0; i < n; ++i) {
+    const double f = dem::crushing_force(b, d, i);
+    EXPECT_EQ(f, dem::crushing_force(b, d, i));
+    mean += f;
+    mean2 += f * f;
+  }
+  mean /= n;
+  mean2 /= n;
+  const double scale = b.crushing_strength * d * d;
+  // Weibull(scale, m): mean = scale Gamma(1 + 1/m), second moment = scale^2 Gamma(1 + 2/m)
+  EXPECT_NEAR(mean / (scale * std::tgamma(1 + 1 / 3.0)), 1.0, 0.01);
+  EXPECT_NEAR(mean2 / (scale * scale * std::tgamma(1 + 2 / 3.0)), 1.0, 0.02);
+  dem::BreakageParams other = b;
+  other.seed = 43;
+  EXPECT_NE(dem::crushing_force(b, d, 5), dem::crushing_force(other, d, 5));
+  b.weibull_modulus = 0;
+  EXPECT_DOUBLE_EQ(dem::crushing_force(b, d, 5), 1e6 * d * d);
+  b.criterion = dem::BreakageCriterion::none;
+  EXPECT_TRUE(std::isinf(dem::crushing_force(b, d, 5)));
+}
