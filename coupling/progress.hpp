@@ -1,0 +1,49 @@
+#pragma once
+// A one-line terminal progress report for long runs: simulated time, percent, ETA, throughput
+// and whatever figures the caller adds. Rewrites its line on a terminal, prints lines otherwise.
+#include <chrono>
+#include <cstdio>
+#include <string>
+#include <unistd.h>
+
+namespace coupling {
+
+class Progress {
+ public:
+  explicit Progress(double end_time, double min_interval_s = 0.5)
+      : end_(end_time), min_dt_(min_interval_s), tty_(isatty(fileno(stderr))), t0_(clock::now()), last_(t0_) {}
+
+  // `t` simulated seconds done; `updates` cell (or particle) updates since the start.
+  void update(double t, double updates, const std::string& extra, bool force = false) {
+    const auto now = clock::now();
+    const double since = std::chrono::duration<double>(now - last_).count();
+    if (!force && since < (tty_ ? min_dt_ : 10 * min_dt_)) return;
+    last_ = now;
+    const double wall = std::chrono::duration<double>(now - t0_).count();
+    const double frac = end_ > 0 ? std::min(1.0, t / end_) : 1.0;
+    const double eta = frac > 0 ? wall * (1.0 - frac) / frac : 0.0;
+    std::fprintf(stderr, "%st = %.4g / %.4g s (%5.1f%%) | elapsed %s | ETA %s | %.1f MLUPS%s%s", tty_ ? "\r\033[K" : "", t, end_,
+                 100.0 * frac, hms(wall).c_str(), hms(eta).c_str(), wall > 0 ? updates / wall / 1e6 : 0.0,
+                 extra.empty() ? "" : " | ", extra.c_str());
+    if (!tty_) std::fprintf(stderr, "\n");
+    std::fflush(stderr);
+  }
+  void finish() {
+    if (tty_) std::fprintf(stderr, "\n");
+  }
+  double elapsed() const { return std::chrono::duration<double>(clock::now() - t0_).count(); }
+
+ private:
+  using clock = std::chrono::steady_clock;
+  static std::string hms(double s) {
+    char b[32];
+    const long v = long(s + 0.5);
+    std::snprintf(b, sizeof b, "%02ld:%02ld:%02ld", v / 3600, (v / 60) % 60, v % 60);
+    return b;
+  }
+  double end_, min_dt_;
+  bool tty_;
+  clock::time_point t0_, last_;
+};
+
+}  // namespace coupling

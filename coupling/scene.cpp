@@ -1,0 +1,140 @@
+#include "coupling/scene.hpp"
+
+#include <cmath>
+#include <sstream>
+
+namespace scene {
+
+namespace {
+const Range positive{0.0, 1e300, false, true};
+const Range non_negative{0.0, 1e300, true, true};
+}  // namespace
+
+std::array<double, 3> Domain::gravity_vector() const {
+  const double th = slope_deg * M_PI / 180.0;
+  return {gravity * std::sin(th), 0.0, -gravity * std::cos(th)};
+}
+
+std::array<int, 3> Scene::cells() const {
+  std::array<int, 3> n{};
+  for (int d = 0; d < 3; ++d) n[d] = int(std::lround(domain.size[d] / domain.dx));
+  return n;
+}
+
+Scene parse_scene(const SceneReader& reader) {
+  Scene s;
+  s.file = reader.file();
+  const Table root = reader.root();
+
+  const Table meta = root.table("scene");
+  s.name = meta.string("name");
+  if (s.name.empty() || s.name.find('/') != std::string::npos) meta.fail("name", "must be a non-empty name without '/'");
+  s.description = meta.string_or("description", "");
+  meta.finish();
+
+  const Table dom = root.table("domain");
+  s.domain.size = dom.vec3("size", positive, "m");
+  s.domain.dx = dom.number("dx", positive, "m");
+  for (int d = 0; d < 3; ++d) {
+    const double n = s.domain.size[d] / s.domain.dx;
+    if (n < 1.0 - 1e-9)
+      dom.fail("size", "extent " + std::to_string(s.domain.size[d]) + " m is smaller than dx; accepted: at least one cell");
+    if (std::fabs(n - std::round(n)) > 1e-6 * std::max(1.0, n))
+      dom.fail("size", "extent " + std::to_string(s.domain.size[d]) + " m is not a whole number of cells of dx = " +
+                           std::to_string(s.domain.dx) + " m");
+  }
+  s.domain.periodic = [&] {
+    std::array<bool, 3> p{false, false, false};
+    if (!dom.has("periodic")) return p;
+    const Table axes = dom.table("periodic");
+    p[0] = axes.boolean_or("x", false);
+    p[1] = axes.boolean_or("y", false);
+    p[2] = axes.boolean_or("z", false);
+    axes.finish();
+    return p;
+  }();
+  s.domain.slope_deg = dom.number_or("slope_deg", 0.0, {-90.0, 90.0}, "degrees");
+  s.domain.gravity = dom.number_or("gravity", 9.81, {0.0, 1000.0}, "m/s^2");
+  for (const Table& o : dom.array_of_tables("obstacle")) {
+    Obstacle ob;
+    ob.name = o.string("name");
+    ob.min = o.vec3("min", {}, "m");
+    ob.max = o.vec3("max", {}, "m");
+    for (int d = 0; d < 3; ++d)
+      if (!(ob.max[d] > ob.min[d])) o.fail("max", "must exceed min along every axis");
+    o.finish();
+    s.domain.obstacles.push_back(ob);
+  }
+  dom.finish();
+
+  if (auto e = root.optional_table("effects")) {
+    s.effects.fluid = e->boolean_or("fluid", true);
+    s.effects.free_surface = e->boolean_or("free_surface", false);
+    s.effects.rheology = e->choice_or("rheology", "newtonian", {"newtonian", "bingham", "power_law", "herschel_bulkley"});
+    s.effects.turbulence = e->choice_or("turbulence", "none", {"none", "smagorinsky"});
+    s.effects.particles = e->boolean_or("particles", false);
+    s.effects.rolling_friction = e->boolean_or("rolling_friction", false);
+    s.effects.breakage = e->boolean_or("breakage", false);
+    s.effects.fines = e->choice_or("fines", "off", {"off", "seed", "transport"});
+    if (s.effects.rolling_friction && !s.effects.particles) e->fail("rolling_friction", "needs particles = true");
+    if (s.effects.breakage && !s.effects.particles) e->fail("breakage", "needs particles = true");
+    if (s.effects.fines != "off" && !(s.effects.breakage && s.effects.fluid))
+      e->fail("fines", "value \"" + s.effects.fines + "\" needs breakage = true and fluid = true");
+    if (s.effects.free_surface && !s.effects.fluid) e->fail("free_surface", "needs fluid = true");
+    if (!s.effects.fluid && !s.effects.particles) e->fail("fluid", "a scene with neither fluid nor particles simulates nothing");
+    e->finish();
+  }
+
+  if (s.effects.fluid) {
+    const Table fl = root.table("fluid");
+    s.fluid.density = fl.number_or("density", 1000.0, {1e-3, 1e5, false, true}, "kg/m^3");
+    s.fluid.viscosity = fl.number("viscosity", positive, "Pa s");
+    s.fluid.initial_velocity = fl.vec3_or("initial_velocity", {0, 0, 0}, {-1e3, 1e3}, "m/s");
+    s.fluid.lid_velocity = fl.vec3_or("lid_velocity", {0, 0, 0}, {-1e3, 1e3}, "m/s");
+    fl.finish();
+  } else if (root.has("fluid")) {
+    root.fail("fluid", "given, but effects.fluid = false; remove the table or enable the fluid");
+  }
+
+  const Table tm = root.table("time");
+  s.time.end = tm.number("end", positive, "s");
+  s.time.dt = tm.number_or("dt", 0.0, non_negative, "s");
+  s.time.max_velocity = tm.number_or("max_velocity", 1.0, positive, "m/s");
+  s.time.lattice_velocity = tm.number_or("lattice_velocity", 0.05, {0.0, 0.3, false, true});
+  if (tm.has("dt") && tm.has("lattice_velocity"))
+    tm.fail("dt", "given together with lattice_velocity; give one of them (dt fixes the step, lattice_velocity derives it)");
+  tm.finish();
+
+  if (auto c = root.optional_table("collision")) {
+    s.collision.model = c->choice_or("model", "trt", {"bgk", "trt"});
+    s.collision.magic = c->number_or("magic", 3.0 / 16.0, {0.0, 10.0, false, true});
+    s.collision.precision = c->choice_or("precision", "double", {"double", "float"});
+    c->finish();
+  }
+
+  if (auto o = root.optional_table("output")) {
+    s.output.interval = o->number_or("interval", 0.0, non_negative, "s");
+    s.output.profile = o->boolean_or("profile", true);
+    o->finish();
+  }
+  if (s.output.interval == 0.0) s.output.interval = s.time.end / 100.0;
+  root.finish();
+  return s;
+}
+
+Scene load_scene(const std::string& path) { return parse_scene(SceneReader::from_file(path)); }
+
+void check_size(const Scene& s, double max_bytes) {
+  double cells = 1;
+  for (int d = 0; d < 3; ++d) cells *= std::round(s.domain.size[d] / s.domain.dx) + 2.0;
+  const double bytes = cells * (s.collision.precision == "float" ? 4.0 : 8.0) * 19 * 2 + cells * 2;
+  if (bytes > max_bytes) {
+    std::ostringstream o;
+    o.precision(3);
+    o << s.file << ": key 'domain.dx': " << cells << " cells would need " << bytes / 1e9 << " GB for the fluid alone, more than the "
+      << max_bytes / 1e9 << " GB allowed; use a coarser dx or a smaller domain";
+    throw SceneError(o.str());
+  }
+}
+
+}  // namespace scene

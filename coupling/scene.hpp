@@ -1,0 +1,85 @@
+#pragma once
+// A scene: everything a run needs, in SI units, validated at load (DESIGN section 8; the keys are
+// documented in docs/scene_schema.md). Loading never touches the output directory: a scene that
+// fails to load leaves nothing behind.
+#include <array>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "coupling/scene_reader.hpp"
+
+namespace scene {
+
+// Effects a scene may ask for; what it does not ask for is not simulated and costs nothing.
+struct Effects {
+  bool fluid = true;              // the lattice Boltzmann fluid at all
+  bool free_surface = false;
+  std::string rheology = "newtonian";  // newtonian | bingham | power_law | herschel_bulkley
+  std::string turbulence = "none";     // none | smagorinsky
+  bool particles = false;
+  bool rolling_friction = false;
+  bool breakage = false;
+  std::string fines = "off";           // off | seed | transport
+};
+
+struct Obstacle {  // a solid box of cells (e.g. a barrier), its own wall for force records
+  std::string name;
+  std::array<double, 3> min{}, max{};  // m
+};
+
+struct Domain {
+  std::array<double, 3> size{};        // m, channel frame: x down the bed, z normal to it
+  double dx = 0;                       // m
+  std::array<bool, 3> periodic{false, false, false};
+  double slope_deg = 0;                // channel angle theta
+  double gravity = 9.81;               // m/s^2; g = g (sin theta, 0, -cos theta)
+  std::vector<Obstacle> obstacles;
+  std::array<double, 3> gravity_vector() const;
+};
+
+struct Fluid {
+  double density = 1000.0;             // kg/m^3
+  double viscosity = 1e-3;             // Pa s (dynamic)
+  std::array<double, 3> initial_velocity{0, 0, 0};  // m/s
+  std::array<double, 3> lid_velocity{0, 0, 0};      // m/s, velocity of the z_max wall (Couette)
+  double kinematic_viscosity() const { return viscosity / density; }
+};
+
+struct Time {
+  double end = 0;                      // s
+  double dt = 0;                       // s; 0: from max_velocity and lattice_velocity
+  double max_velocity = 1.0;           // m/s, expected maximum
+  double lattice_velocity = 0.05;      // target u_lb at max_velocity
+};
+
+struct Collision {
+  std::string model = "trt";           // bgk | trt
+  double magic = 3.0 / 16.0;
+  std::string precision = "double";    // double | float
+};
+
+struct Output {
+  double interval = 0;                 // s between records; 0: 100 records per run
+  bool profile = true;                 // write the final velocity profile along z
+};
+
+struct Scene {
+  std::string file, name, description;
+  Domain domain;
+  Fluid fluid;
+  Time time;
+  Collision collision;
+  Effects effects;
+  Output output;
+  std::array<int, 3> cells() const;    // lattice cells along x, y, z
+};
+
+// Loads and validates a scene file; throws SceneError naming file, key, value and what is accepted.
+Scene load_scene(const std::string& path);
+Scene parse_scene(const SceneReader& reader);
+
+// Refuses scenes too large to allocate, before anything is allocated.
+void check_size(const Scene& s, double max_bytes);
+
+}  // namespace scene

@@ -1,0 +1,190 @@
+#include "coupling/simulation.hpp"
+
+#include <cmath>
+#include <sstream>
+
+#include "lbm/fluid_solver.hpp"
+
+namespace coupling {
+
+namespace {
+
+[[noreturn]] void unavailable(const scene::Scene& s, const std::string& key, const std::string& what) {
+  throw SimulationError(s.file + ": key '" + key + "': " + what +
+                        " is not available in this version of the engine; remove it from the scene (see README, status)");
+}
+
+// Face walls keep fixed ids 0..5 so records name them; obstacles follow.
+const char* kFaceNames[6] = {"x_min", "x_max", "y_min", "y_max", "bed", "lid"};
+
+}  // namespace
+
+struct Simulation::FluidRun {
+  virtual ~FluidRun() = default;
+  virtual void step() = 0;
+  virtual long steps() const = 0;
+  virtual std::size_t cells() const = 0;
+  virtual std::size_t memory() const = 0;
+  virtual double mass() const = 0;
+  virtual void fill(Record& r, const lbm::UnitConverter& uc, int walls) const = 0;
+  virtual Profile profile(const lbm::UnitConverter& uc) const = 0;
+};
+
+template <class T>
+struct Simulation::FluidRunT final : Simulation::FluidRun {
+  lbm::FluidSolver<T> solver;
+  double rho_ref;
+  FluidRunT(lbm::Geometry g, const lbm::FluidParams& p, double rho) : solver(std::move(g), p), rho_ref(rho) {}
+  void step() override { solver.step(); }
+  long steps() const override { return solver.steps_done(); }
+  std::size_t cells() const override { return solver.fluid_cells(); }
+  std::size_t memory() const override { return solver.memory_bytes(); }
+  double mass() const override { return solver.total_mass(); }
+
+  void fill(Record& r, const lbm::UnitConverter& uc, int walls) const override {
+    const lbm::Grid& g = solver.grid();
+    double ke = 0, ux = 0, umax = 0;
+    std::size_t n = 0, bad = 0;
+    std::array<int, 3> where{0, 0, 0};
+    double bad_value = 0;
+    for (int z = 1; z <= g.nz; ++z)
+      for (int y = 1; y <= g.ny; ++y)
+        for (int x = 1; x <= g.nx; ++x) {
+          const std::size_t c = g.index(x, y, z);
+          if (solver.geometry().wall(c) != lbm::Geometry::kFluid) continue;
+          const double rho = solver.density(c);
+          const auto u = solver.velocity(c);
+          const double s2 = u[0] * u[0] + u[1] * u[1] + u[2] * u[2];
+          if (!std::isfinite(rho) || !std::isfinite(s2) || rho <= 0 || s2 > 0.3 * 0.3) {
+            if (!bad++) { where = {x, y, z}; bad_value = std::isfinite(rho) && rho > 0 ? std::sqrt(s2) : rho; }
+            continue;
+          }
+          ke += 0.5 * rho * s2;
+          ux += u[0];
+          umax = std::max(umax, std::sqrt(s2));
+          ++n;
+        }
+    if (bad) {
+      std::ostringstream o;
+      o << "watchdog: step " << solver.steps_done() << ", t = " << uc.steps_to_time(double(solver.steps_done())) << " s: " << bad
+        << " cells non-finite, non-positive density or lattice speed > 0.3; first at cell (" << where[0] << "," << where[1] << ","
+        << where[2] << ") value " << bad_value
+        << ". Likely cause: the flow is faster than time.max_velocity assumed (lower lattice_velocity or dt) or under-resolved "
+           "shear (enable effects.turbulence = \"smagorinsky\" or refine dx)";
+      throw WatchdogError(o.str());
+    }
+    const double dv = uc.dx() * uc.dx() * uc.dx();
+    r.kinetic_energy = ke * rho_ref * dv * std::pow(uc.dx() / uc.dt(), 2);
+    r.mean_velocity_x = n ? uc.velocity_to_si(ux / double(n)) : 0.0;
+    r.max_speed = uc.velocity_to_si(umax);
+    r.wall_forces.resize(walls);
+    for (int w = 0; w < walls && w < solver.geometry().wall_count(); ++w) {
+      const auto& f = solver.wall_force(w);
+      r.wall_forces[w] = {uc.force_to_si(f[0]), uc.force_to_si(f[1]), uc.force_to_si(f[2])};
+    }
+  }
+
+  Profile profile(const lbm::UnitConverter& uc) const override {
+    const lbm::Grid& g = solver.grid();
+    Profile p;
+    for (int z = 1; z <= g.nz; ++z) {
+      double s = 0;
+      int n = 0;
+      for (int y = 1; y <= g.ny; ++y)
+        for (int x = 1; x <= g.nx; ++x) {
+          const std::size_t c = g.index(x, y, z);
+          if (solver.geometry().wall(c) != lbm::Geometry::kFluid) continue;
+          s += solver.velocity(c)[0];
+          ++n;
+        }
+      p.z.push_back(uc.length_to_si(z - 0.5));
+      p.u_x.push_back(n ? uc.velocity_to_si(s / n) : 0.0);
+    }
+    return p;
+  }
+};
+
+Simulation::Simulation(const scene::Scene& s) : scene_(s) {
+  const auto& e = s.effects;
+  if (!e.fluid) unavailable(s, "effects.fluid", "fluid = false (DEM-only scenes)");
+  if (e.free_surface) unavailable(s, "effects.free_surface", "free_surface = true");
+  if (e.rheology != "newtonian") unavailable(s, "effects.rheology", "rheology = \"" + e.rheology + "\"");
+  if (e.turbulence != "none") unavailable(s, "effects.turbulence", "turbulence = \"" + e.turbulence + "\"");
+  if (e.particles) unavailable(s, "effects.particles", "particles = true");
+
+  scene::check_size(s, 16e9);
+  const double nu = s.fluid.kinematic_viscosity();
+  units_ = std::make_unique<lbm::UnitConverter>(
+      s.time.dt > 0 ? lbm::UnitConverter(s.domain.dx, s.time.dt, s.fluid.density)
+                    : lbm::UnitConverter::from_lattice_velocity(s.domain.dx, s.time.max_velocity, s.time.lattice_velocity,
+                                                                s.fluid.density));
+  const auto model = s.collision.model == "bgk" ? lbm::CollisionModel::bgk : lbm::CollisionModel::trt;
+  try {
+    stability_ = lbm::check_stability(*units_, nu, s.time.max_velocity, model, false);
+  } catch (const lbm::UnitsError& err) {
+    throw SimulationError(s.file + ": " + err.what());
+  }
+  total_steps_ = long(std::ceil(units_->time_to_steps(s.time.end) - 1e-9));
+
+  const auto n = s.cells();
+  lbm::Geometry geo(lbm::Grid(n[0], n[1], n[2]), s.domain.periodic, {0, 1, 2, 3, 4, 5});
+  wall_names_.assign(kFaceNames, kFaceNames + 6);
+  for (std::size_t k = 0; k < s.domain.obstacles.size(); ++k) {
+    const auto& o = s.domain.obstacles[k];
+    int lo[3], hi[3];
+    for (int d = 0; d < 3; ++d) {  // cells whose centres lie inside the box
+      lo[d] = int(std::ceil(o.min[d] / s.domain.dx - 0.5)) + 1;
+      hi[d] = int(std::floor(o.max[d] / s.domain.dx - 0.5)) + 1;
+      if (hi[d] < lo[d]) throw SimulationError(s.file + ": obstacle '" + o.name + "' covers no cell centre at dx = " +
+                                               std::to_string(s.domain.dx) + " m; make it at least one cell thick");
+    }
+    geo.set_solid_box(lo[0], hi[0], lo[1], hi[1], lo[2], hi[2], std::uint16_t(6 + k));
+    wall_names_.push_back(o.name);
+  }
+
+  lbm::FluidParams p;
+  p.model = model;
+  p.magic = s.collision.magic;
+  p.tau = stability_.tau;
+  p.gravity = units_->acceleration_to_lattice(s.domain.gravity_vector());
+  const std::array<double, 3> u0{units_->velocity_to_lattice(s.fluid.initial_velocity[0]),
+                                 units_->velocity_to_lattice(s.fluid.initial_velocity[1]),
+                                 units_->velocity_to_lattice(s.fluid.initial_velocity[2])};
+  auto init = [&](auto& run) {
+    run->solver.initialize([&](int, int, int, double& rho, std::array<double, 3>& u) { rho = 1.0; u = u0; });
+    if (run->solver.geometry().wall_count() > 5)
+      run->solver.set_wall_velocity(5, {units_->velocity_to_lattice(s.fluid.lid_velocity[0]),
+                                      units_->velocity_to_lattice(s.fluid.lid_velocity[1]),
+                                      units_->velocity_to_lattice(s.fluid.lid_velocity[2])});
+  };
+  if (s.collision.precision == "float") {
+    auto run = std::make_unique<FluidRunT<float>>(std::move(geo), p, s.fluid.density);
+    init(run);
+    fluid_ = std::move(run);
+  } else {
+    auto run = std::make_unique<FluidRunT<double>>(std::move(geo), p, s.fluid.density);
+    init(run);
+    fluid_ = std::move(run);
+  }
+  mass0_ = fluid_->mass();
+}
+
+Simulation::~Simulation() = default;
+
+long Simulation::steps_done() const { return fluid_->steps(); }
+double Simulation::time() const { return units_->steps_to_time(double(steps_done())); }
+std::size_t Simulation::cells() const { return fluid_->cells(); }
+std::size_t Simulation::memory_bytes() const { return fluid_->memory(); }
+void Simulation::step() { fluid_->step(); }
+
+Record Simulation::record() const {
+  Record r;
+  r.time = time();
+  fluid_->fill(r, *units_, int(wall_names_.size()));
+  r.mass_error = (fluid_->mass() - mass0_) / mass0_;
+  return r;
+}
+
+Profile Simulation::profile() const { return fluid_->profile(*units_); }
+
+}  // namespace coupling

@@ -1,0 +1,71 @@
+#pragma once
+// The Simulation a scene assembles (DESIGN sections 2, 3, 8): it owns the unit converter and the
+// solvers the scene enables, advances them, and offers records in SI units. Apps only drive it.
+#include <array>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "coupling/scene.hpp"
+#include "lbm/units.hpp"
+
+namespace coupling {
+
+class SimulationError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// A run that went numerically wrong: where and why.
+class WatchdogError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct Record {
+  double time = 0;                       // s
+  double kinetic_energy = 0;             // J
+  double mean_velocity_x = 0;            // m/s, over fluid cells
+  double max_speed = 0;                  // m/s
+  double mass_error = 0;                 // relative to the initial fluid mass
+  std::vector<std::array<double, 3>> wall_forces;  // N, fluid on each wall
+};
+
+struct Profile {
+  std::vector<double> z, u_x;            // m, m/s: u_x averaged over x and y at each z
+};
+
+class Simulation {
+ public:
+  explicit Simulation(const scene::Scene& s);  // throws SimulationError, lbm::UnitsError
+  ~Simulation();
+
+  const scene::Scene& scene() const { return scene_; }
+  const lbm::UnitConverter& units() const { return *units_; }
+  const lbm::StabilityReport& stability() const { return stability_; }
+  const std::vector<std::string>& wall_names() const { return wall_names_; }
+  long total_steps() const { return total_steps_; }
+  long steps_done() const;
+  double time() const;
+  std::size_t cells() const;            // fluid cells updated per step
+  std::size_t memory_bytes() const;
+
+  void step();
+  Record record() const;                 // also runs the watchdog (throws WatchdogError)
+  Profile profile() const;
+
+ private:
+  struct FluidRun;
+  template <class T>
+  struct FluidRunT;
+  scene::Scene scene_;
+  std::unique_ptr<lbm::UnitConverter> units_;
+  lbm::StabilityReport stability_;
+  std::vector<std::string> wall_names_;
+  std::unique_ptr<FluidRun> fluid_;
+  long total_steps_ = 0;
+  double mass0_ = 0;
+};
+
+}  // namespace coupling

@@ -1,0 +1,44 @@
+#pragma once
+// Small policies the relaxation providers are composed of (DESIGN 2: chosen once per scene, no
+// per-cell branch on the model):
+//   cell scale  a(cell) = M(cell) / rho_f(cell): viscosity multiplier over density, so that the
+//               kinematic viscosity of a cell is nu = a mu(gamma_dot) (DESIGN 5.5, nu = mu_f/rho_f);
+//   flags       a per-cell byte recording whether the cell is unyielded/capped or clamped, written by
+//               the cell's own thread (race-free) and counted only when an output step asks.
+#include <cstddef>
+#include <cstdint>
+
+namespace lbm::rheology {
+
+// Bits of the per-cell state byte.
+enum CellState : std::uint8_t {
+  kYielded = 0,
+  kCapped = 1,        // apparent viscosity at the regularisation cap, or stress below the yield stress
+  kClampedHigh = 2,   // tau limited to tau_max
+  kClampedLow = 4,    // tau limited to tau_min
+};
+
+template <class T>
+struct UniformCells {
+  static constexpr bool per_cell = false;
+  inline T operator()(std::size_t) const { return T(1); }
+};
+
+template <class T>
+struct PerCellFields {
+  static constexpr bool per_cell = true;
+  const T* multiplier;  // M, dimensionless
+  const T* density;     // rho_f / rho_ref
+  inline T operator()(std::size_t c) const { return multiplier[c] / density[c]; }
+};
+
+struct NoFlags {
+  inline void operator()(std::size_t, std::uint8_t) const {}
+};
+
+struct CellFlags {
+  std::uint8_t* state;
+  inline void operator()(std::size_t c, std::uint8_t v) const { state[c] = v; }
+};
+
+}  // namespace lbm::rheology
