@@ -1,0 +1,681 @@
+#pragma once
+// Mass-conserving free surface on the D3Q19 lattice (DESIGN 5.4): Koerner, Thies, Hofmann, Thuerey
+// & Ruede (2005), "Lattice Boltzmann model for free surface flow for modeling foaming", J. Stat.
+// Phys. 121:179-196; Thuerey (2007), "Physically based animation of free surface flows with the
+// lattice Boltzmann method", PhD thesis, Erlangen, chapter 4.
+//
+// This is an *effect*: it has its own solver with its own kernel, so the plain FluidSolver stays
+// flag-free. Cells are liquid / interface / gas / wall (cell_flags.hpp); each liquid or interface
+// cell carries populations, a mass m and a fill level eps. One step is, in the literature order:
+//
+//   0. periodic_exchange()         ghost copy of flags, fill and populations (periodic axes only)
+//   1. stream_exchange_collide()   fused: pull streaming with half-way bounce-back at walls;
+//                                  (1a) mass exchange over every link (Koerner eq. 7-9):
+//                                       liquid-liquid / liquid-interface: dm = f_i(x-c_i) - f_ibar(x),
+//                                       interface-interface: the same times (eps_x + eps_n)/2,
+//                                       gas and wall links: 0;
+//                                  (1b) gas-side reconstruction (Koerner eq. 10):
+//                                       f_i(x) = f_i^eq(rho_G,u) + f_ibar^eq(rho_G,u) - f_ibar(x),
+//                                       for links from gas, and optionally for links arriving
+//                                       against the normal (Reconstruction::gas_and_normal);
+//                                  (1c) collision with gravity (Guo forcing) through any collision
+//                                       model (BGK/TRT) and any relaxation provider.
+//   2. mark_conversions()          interface -> liquid if m > (1+kappa) rho, -> gas if m < -kappa rho
+//                                  (hysteresis kappa, Thuerey 2007 sec. 4.4); forced conversion of
+//                                  isolated interface cells: no gas neighbour -> liquid, no liquid
+//                                  neighbour (and fill below `isolated_fill`) -> gas.
+//   3. convert_cells()             a cell marked to fill cancels the emptying of its neighbours (no
+//                                  cell is filled and emptied in one step); gas neighbours of filled
+//                                  cells become interface with f^eq(rho_avg, u_avg) of their
+//                                  liquid/interface neighbours; liquid neighbours of emptied cells
+//                                  become interface. No liquid cell then touches a gas cell.
+//   4. distribute_excess()         the excess m - rho of a filled cell (m of an emptied one) goes to
+//                                  its interface neighbours weighted by max(0, +-c_i.n), n = -grad eps
+//                                  (Thuerey 2007 eq. 4.9), equally if all weights vanish, and to the
+//                                  global pool ("in flight") if it has no interface neighbour; the
+//                                  pool is spread equally over the interface cells.
+//   5. finish_step()               eps = clamp(m / rho, 0, 1) for interface cells; the part of m that
+//                                  does not fit (|m - eps rho|, at most ~kappa rho by the hysteresis)
+//                                  is held by the cell as excess in flight until it converts.
+//                                  Work lists (spans of liquid+interface cells along x in rows that
+//                                  hold any) are rebuilt: rows of pure gas are never visited.
+//
+// Total mass = sum over liquid+interface cells of m, plus the pool: conserved to round-off, because
+// every link's exchange is computed antisymmetrically and every conversion moves mass, never makes it.
+// All quantities in lattice units; mass, fill and excess in double whatever T is (DESIGN 5.1).
+#include <omp.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <stdexcept>
+#include <type_traits>
+#include <variant>
+#include <vector>
+
+#include "lbm/collision.hpp"
+#include "lbm/d3q19.hpp"
+#include "lbm/equilibrium.hpp"
+#include "lbm/free_surface/cell_flags.hpp"
+#include "lbm/geometry.hpp"
+#include "lbm/populations.hpp"
+#include "lbm/relaxation.hpp"
+
+namespace lbm {
+
+struct FreeSurfaceParams {
+  CollisionModel model = CollisionModel::trt;
+  double magic = 3.0 / 16.0;                     // TRT Lambda
+  double tau = 0.6;                              // used only by the ConstantOmega provider
+  std::array<double, 3> gravity{0.0, 0.0, 0.0};  // lattice units
+  double rho_gas = 1.0;                          // atmospheric density rho_G (no surface tension)
+  double hysteresis = 1e-3;                      // kappa
+  fs::Reconstruction reconstruction = fs::Reconstruction::gas_links;
+  double isolated_fill = 1.0;  // an interface cell without liquid neighbours empties if eps < this
+};
+
+// Invariants of the model, measured over the whole domain (tests and run logs).
+struct FreeSurfaceInvariants {
+  std::size_t liquid = 0, interface = 0, gas = 0;
+  std::size_t liquid_touching_gas = 0;   // must be 0
+  double min_interface_fill = 1.0, max_interface_fill = 0.0;  // must lie in [0,1]
+  double max_held_excess = 0.0;          // max |m - eps rho| over interface cells (in flight)
+  bool finite = true;                    // all populations, masses finite
+};
+
+struct ConversionCounts {
+  std::size_t filled = 0, emptied = 0, created = 0, cancelled = 0, forced = 0;
+};
+
+template <class T, class Relax = ConstantOmega<T>>
+class FreeSurfaceSolver {
+ public:
+  using InitFn = std::function<void(int, int, int, double& fill, double& rho, std::array<double, 3>& u)>;
+
+  FreeSurfaceSolver(Geometry geometry, const FreeSurfaceParams& params, Relax relax)
+      : geo_(std::move(geometry)), p_(params), relax_(relax) {
+    setup();
+  }
+  // With the Newtonian provider the relaxation time comes from params.tau.
+  template <class R = Relax, std::enable_if_t<std::is_same_v<R, ConstantOmega<T>>, int> = 0>
+  FreeSurfaceSolver(Geometry geometry, const FreeSurfaceParams& params)
+      : FreeSurfaceSolver(std::move(geometry), params, ConstantOmega<T>{T(1.0 / params.tau)}) {
+    if (!(params.tau > 0.5)) throw std::invalid_argument("FreeSurfaceSolver: tau must exceed 1/2");
+  }
+
+  // Sets fill (>= 1 liquid, <= 0 gas, else interface), density and velocity per interior cell; the
+  // populations start at equilibrium. Liquid cells next to gas are demoted to interface (fill 1).
+  void initialize(const InitFn& field);
+  void step();
+  long steps_done() const { return steps_; }
+
+  const Grid& grid() const { return geo_.grid(); }
+  const Geometry& geometry() const { return geo_; }
+  const FreeSurfaceParams& params() const { return p_; }
+  Relax& relaxation() { return relax_; }
+
+  std::uint8_t flag(std::size_t cell) const { return flags_[cell]; }
+  double fill(std::size_t cell) const { return fill_[cell]; }
+  double mass(std::size_t cell) const { return mass_[cell]; }
+  double density(std::size_t cell) const { return double(rho_[cell]); }
+  std::array<double, 3> velocity(std::size_t cell) const {
+    return {double(u_[0][cell]), double(u_[1][cell]), double(u_[2][cell])};
+  }
+  double population(int i, std::size_t cell) const { return double(f_[i][cell]) + d3q19::w[i]; }
+
+  double total_mass() const;       // sum of m over liquid+interface cells plus the pool
+  double excess_in_flight() const { return pool_; }
+  std::size_t active_cells() const { return active_cells_; }  // liquid + interface
+  std::size_t visited_rows() const { return spans_rows_; }
+  const ConversionCounts& last_conversions() const { return conv_; }
+  FreeSurfaceInvariants invariants() const;
+
+  // Gauge force (atmosphere rho_G subtracted) that the liquid exerts on wall w through the coming
+  // streaming step, by momentum exchange: F = sum_links 2 (f_i(x) - w_i rho_G) c_i  (lattice units).
+  std::array<double, 3> wall_force(int w) const;
+
+  // Calls fn(cell, x, y, z) for every liquid and interface cell (interior coordinates).
+  template <class Fn>
+  void for_each_active(Fn&& fn) const {
+    for (const auto& sp : spans_)
+      for (std::uint32_t k = 0; k < sp.length; ++k) {
+        const std::size_t cell = sp.start + k;
+        const auto c = grid().coords(cell);
+        fn(cell, c[0], c[1], c[2]);
+      }
+  }
+
+  // The named steps (public so that tests can check the invariants between them).
+  void periodic_exchange();
+  void stream_exchange_collide();
+  void mark_conversions();
+  void convert_cells();
+  void distribute_excess();
+  void finish_step();
+
+ private:
+  struct Excess {
+    std::size_t cell;
+    double amount;
+    double n[3];
+    bool filled;
+  };
+  void setup();
+  template <class Col>
+  void kernel(const Col& col);
+  void rebuild_spans();
+  std::size_t resolve(std::size_t n) const {
+    if (geo_.wall(n) != Geometry::kPeriodic) return n;
+    const auto c = grid().coords(n);
+    return geo_.periodic_image(c[0], c[1], c[2]);
+  }
+  // n = -grad eps by central differences; walls take the cell's own fill (no gradient into walls).
+  void normal(std::size_t cell, double* n) const {
+    const Grid& g = grid();
+    const std::ptrdiff_t o[3] = {g.offset(1, 0, 0), g.offset(0, 1, 0), g.offset(0, 0, 1)};
+    const double e0 = fill_[cell];
+    for (int d = 0; d < 3; ++d) {
+      const std::size_t lo = cell - o[d], hi = cell + o[d];
+      const double el = (flags_[lo] & fs::kWall) ? e0 : fill_[lo];
+      const double eh = (flags_[hi] & fs::kWall) ? e0 : fill_[hi];
+      n[d] = 0.5 * (el - eh);
+    }
+  }
+
+  Geometry geo_;
+  FreeSurfaceParams p_;
+  Relax relax_;
+  Populations<T> f_, g_;
+  std::vector<std::uint8_t> flags_;
+  std::vector<double> mass_, fill_;
+  std::vector<T> rho_;
+  std::array<std::vector<T>, 3> u_;
+  std::vector<std::uint8_t> row_active_;  // per (y,z) row of the grid
+  std::vector<Span> spans_;
+  std::size_t spans_rows_ = 0, active_cells_ = 0;
+  std::vector<std::pair<std::size_t, std::size_t>> periodic_pairs_;  // (ghost, image)
+  std::vector<std::size_t> to_fill_, to_empty_, created_;
+  std::vector<Excess> excess_;
+  std::vector<std::vector<std::size_t>> tl_fill_, tl_empty_;
+  double pool_ = 0.0;
+  ConversionCounts conv_;
+  std::variant<BGK, TRT> collision_;
+  long steps_ = 0;
+};
+
+// ---------------------------------------------------------------------------------------------
+
+template <class T, class Relax>
+void FreeSurfaceSolver<T, Relax>::setup() {
+  const Grid& g = grid();
+  if (!(p_.hysteresis >= 0.0 && p_.hysteresis < 0.5)) throw std::invalid_argument("FreeSurfaceSolver: hysteresis must be in [0, 0.5)");
+  if (!(p_.rho_gas > 0.0)) throw std::invalid_argument("FreeSurfaceSolver: rho_gas must be positive");
+  f_.allocate(g.cells(), 0);
+  g_.allocate(g.cells(), 2048 + 96);
+  flags_.assign(g.cells(), fs::kWall);
+  mass_.assign(g.cells(), 0.0);
+  fill_.assign(g.cells(), 0.0);
+  rho_.assign(g.cells(), T(p_.rho_gas));
+  for (auto& u : u_) u.assign(g.cells(), T(0));
+  row_active_.assign(g.sy * g.sz, 0);
+  for (int z = 0; z <= g.nz + 1; ++z)
+    for (int y = 0; y <= g.ny + 1; ++y)
+      for (int x = 0; x <= g.nx + 1; ++x) {
+        const std::size_t c = g.index(x, y, z);
+        const auto w = geo_.wall(c);
+        if (w == Geometry::kFluid) flags_[c] = fs::kGas;
+        else if (w == Geometry::kPeriodic) {
+          flags_[c] = fs::kGas;
+          periodic_pairs_.push_back({c, geo_.periodic_image(x, y, z)});
+        }
+      }
+  if (p_.model == CollisionModel::bgk) collision_ = BGK{};
+  else collision_ = TRT{p_.magic};
+  tl_fill_.resize(omp_get_max_threads());
+  tl_empty_.resize(omp_get_max_threads());
+}
+
+template <class T, class Relax>
+void FreeSurfaceSolver<T, Relax>::initialize(const InitFn& field) {
+  using namespace d3q19;
+  const Grid& g = grid();
+  std::fill(row_active_.begin(), row_active_.end(), 0);
+  for (int z = 1; z <= g.nz; ++z)
+    for (int y = 1; y <= g.ny; ++y)
+      for (int x = 1; x <= g.nx; ++x) {
+        const std::size_t c = g.index(x, y, z);
+        if (geo_.wall(c) != Geometry::kFluid) continue;
+        double eps = 0.0, rho = 1.0;
+        std::array<double, 3> u{0.0, 0.0, 0.0};
+        field(x, y, z, eps, rho, u);
+        eps = std::clamp(eps, 0.0, 1.0);
+        flags_[c] = eps >= 1.0 ? fs::kLiquid : (eps <= 0.0 ? fs::kGas : fs::kInterface);
+        if (flags_[c] == fs::kGas) { rho = p_.rho_gas; u = {0.0, 0.0, 0.0}; }
+        fill_[c] = eps;
+        mass_[c] = eps * rho;
+        rho_[c] = T(rho);
+        T ut[3] = {T(u[0]), T(u[1]), T(u[2])}, seq[Q];
+        for (int d = 0; d < 3; ++d) u_[d][c] = ut[d];
+        equilibrium_shifted(T(rho - 1.0), T(rho), ut, seq);
+        for (int i = 0; i < Q; ++i) f_[i][c] = flags_[c] == fs::kGas ? T(0) : seq[i];
+      }
+  periodic_exchange();
+  // No liquid cell may touch gas: demote such cells to interface (fill 1).
+  for (int z = 1; z <= g.nz; ++z)
+    for (int y = 1; y <= g.ny; ++y)
+      for (int x = 1; x <= g.nx; ++x) {
+        const std::size_t c = g.index(x, y, z);
+        if (flags_[c] != fs::kLiquid) continue;
+        for (int i = 1; i < Q; ++i)
+          if (flags_[c + g.offset(d3q19::c[i][0], d3q19::c[i][1], d3q19::c[i][2])] == fs::kGas) {
+            flags_[c] = fs::kInterface;
+            break;
+          }
+      }
+  for (int z = 1; z <= g.nz; ++z)
+    for (int y = 1; y <= g.ny; ++y)
+      for (int x = 1; x <= g.nx; ++x)
+        if (flags_[g.index(x, y, z)] & (fs::kLiquid | fs::kInterface)) row_active_[std::size_t(z) * g.sy + y] = 1;
+  pool_ = 0.0;
+  steps_ = 0;
+  rebuild_spans();
+}
+
+template <class T, class Relax>
+void FreeSurfaceSolver<T, Relax>::step() {
+  periodic_exchange();
+  stream_exchange_collide();
+  mark_conversions();
+  convert_cells();
+  distribute_excess();
+  finish_step();
+  ++steps_;
+}
+
+// Step 0: periodic ghosts mirror their images (flags and fill always; populations only for
+// liquid/interface images, so gas costs one byte per ghost).
+template <class T, class Relax>
+void FreeSurfaceSolver<T, Relax>::periodic_exchange() {
+  const std::size_t n = periodic_pairs_.size();
+  if (n == 0) return;
+#pragma omp parallel for schedule(static)
+  for (std::size_t k = 0; k < n; ++k) {
+    const auto [gh, im] = periodic_pairs_[k];
+    const std::uint8_t fl = flags_[im] & fs::kTypeMask;
+    flags_[gh] = fl;
+    fill_[gh] = fill_[im];
+    if (fl & (fs::kLiquid | fs::kInterface))
+      for (int i = 0; i < d3q19::Q; ++i) f_[i][gh] = f_[i][im];
+  }
+}
+
+// Step 1 (1a mass exchange, 1b gas-side reconstruction, 1c collision), fused in one pull pass.
+template <class T, class Relax>
+void FreeSurfaceSolver<T, Relax>::stream_exchange_collide() {
+  std::visit([this](const auto& col) { kernel(col); }, collision_);
+  f_.swap(g_);
+}
+
+template <class T, class Relax>
+template <class Col>
+void FreeSurfaceSolver<T, Relax>::kernel(const Col& col) {
+  using namespace d3q19;
+  const Grid& g = grid();
+  const std::size_t nspans = spans_.size();
+  const bool use_normal = p_.reconstruction == fs::Reconstruction::gas_and_normal;
+  const T grav[3] = {T(p_.gravity[0]), T(p_.gravity[1]), T(p_.gravity[2])};
+  const T rhoG = T(p_.rho_gas);
+#pragma omp parallel
+  {
+    const Col col_t = col;
+    const Relax relax_t = relax_;
+    std::ptrdiff_t off[Q];
+    const T* in[Q];
+    T* out[Q];
+    for (int i = 0; i < Q; ++i) {
+      off[i] = g.offset(c[i][0], c[i][1], c[i][2]);
+      in[i] = f_[i];
+      out[i] = g_[i];
+    }
+    const std::uint8_t* flags = flags_.data();
+    const double* fill = fill_.data();
+#pragma omp for schedule(dynamic, 16)
+    for (std::size_t sp = 0; sp < nspans; ++sp) {
+      const std::size_t base = spans_[sp].start, len = spans_[sp].length;
+      for (std::size_t k = 0; k < len; ++k) {
+        const std::size_t cell = base + k;
+        const std::uint8_t fl = flags[cell];
+        T s[Q], seq[Q], j[3], u[3], F[3], drho;
+        double dm = 0.0;
+        s[0] = in[0][cell];
+        if (fl == fs::kLiquid) {
+          for (int i = 1; i < Q; ++i) {
+            const std::size_t nb = cell - off[i];  // pull source x - c_i
+            const T fo = in[opp[i]][cell];
+            if (flags[nb] & fs::kWall) {
+              s[i] = fo;  // half-way bounce-back
+            } else {
+              s[i] = in[i][nb];
+              dm += double(s[i]) - double(fo);  // (1a) full exchange
+            }
+          }
+        } else {
+          // Interface cell. Reconstruction uses this cell's velocity of the previous step.
+          const T uo[3] = {u_[0][cell], u_[1][cell], u_[2][cell]};
+          const T usq = T(1.5) * (uo[0] * uo[0] + uo[1] * uo[1] + uo[2] * uo[2]);
+          double nrm[3] = {0.0, 0.0, 0.0};
+          if (use_normal) normal(cell, nrm);
+          const double ex = fill[cell];
+          for (int i = 1; i < Q; ++i) {
+            const std::size_t nb = cell - off[i];
+            const std::uint8_t fn = flags[nb];
+            const T fo = in[opp[i]][cell];
+            // (1b) f_i = f_i^eq(rho_G,u) + f_ibar^eq(rho_G,u) - f_ibar, in shifted form
+            auto reconstruct = [&] {
+              const T cu = T(c[i][0]) * uo[0] + T(c[i][1]) * uo[1] + T(c[i][2]) * uo[2];
+              return T(2 * w[i]) * (rhoG * (T(1) + T(4.5) * cu * cu - usq) - T(1)) - fo;
+            };
+            if (fn & fs::kWall) {
+              s[i] = fo;
+            } else if (fn & fs::kGas) {
+              s[i] = reconstruct();
+            } else {
+              const T fin = in[i][nb];
+              const double wgt = (fn & fs::kLiquid) ? 1.0 : 0.5 * (ex + fill[nb]);
+              dm += wgt * (double(fin) - double(fo));  // (1a) Koerner eq. 7-9
+              const double cn = c[i][0] * nrm[0] + c[i][1] * nrm[1] + c[i][2] * nrm[2];
+              s[i] = (use_normal && cn < 0.0) ? reconstruct() : fin;
+            }
+          }
+        }
+        mass_[cell] += dm;
+        // (1c) collision with gravity (Guo forcing), same pieces as the plain core
+        moments(s, drho, j);
+        const T rho = T(1) + drho;
+        F[0] = rho * grav[0]; F[1] = rho * grav[1]; F[2] = rho * grav[2];
+        const T inv_rho = T(1) / rho;
+        u[0] = (j[0] + T(0.5) * F[0]) * inv_rho;
+        u[1] = (j[1] + T(0.5) * F[1]) * inv_rho;
+        u[2] = (j[2] + T(0.5) * F[2]) * inv_rho;
+        equilibrium_shifted(drho, rho, u, seq);
+        const T omega = relax_t(cell, s, seq, rho, u, F);
+        col_t.collide(s, seq, omega, u, F);
+        for (int i = 0; i < Q; ++i) out[i][cell] = s[i];
+        rho_[cell] = rho;
+        u_[0][cell] = u[0]; u_[1][cell] = u[1]; u_[2][cell] = u[2];
+      }
+    }
+  }
+}
+
+// Step 2: which interface cells convert (hysteresis kappa; forced conversion of isolated cells).
+template <class T, class Relax>
+void FreeSurfaceSolver<T, Relax>::mark_conversions() {
+  using namespace d3q19;
+  const Grid& g = grid();
+  const double kappa = p_.hysteresis;
+  const std::size_t nspans = spans_.size();
+  std::size_t forced = 0;
+#pragma omp parallel reduction(+ : forced)
+  {
+    auto& lf = tl_fill_[omp_get_thread_num()];
+    auto& le = tl_empty_[omp_get_thread_num()];
+    lf.clear();
+    le.clear();
+    std::ptrdiff_t off[Q];
+    for (int i = 0; i < Q; ++i) off[i] = g.offset(c[i][0], c[i][1], c[i][2]);
+#pragma omp for schedule(dynamic, 16)
+    for (std::size_t sp = 0; sp < nspans; ++sp)
+      for (std::uint32_t k = 0; k < spans_[sp].length; ++k) {
+        const std::size_t cell = spans_[sp].start + k;
+        if (flags_[cell] != fs::kInterface) continue;
+        const double rho = double(rho_[cell]), m = mass_[cell];
+        if (m > (1.0 + kappa) * rho) { flags_[cell] |= fs::kToFill; lf.push_back(cell); continue; }
+        if (m < -kappa * rho) { flags_[cell] |= fs::kToEmpty; le.push_back(cell); continue; }
+        bool gas = false, liquid = false;
+        for (int i = 1; i < Q; ++i) {
+          const std::uint8_t fn = flags_[cell + off[i]] & fs::kTypeMask;
+          gas |= fn == fs::kGas;
+          liquid |= fn == fs::kLiquid;
+        }
+        if (!gas) { flags_[cell] |= fs::kToFill; lf.push_back(cell); ++forced; }
+        else if (!liquid && m < p_.isolated_fill * rho) { flags_[cell] |= fs::kToEmpty; le.push_back(cell); ++forced; }
+      }
+  }
+  to_fill_.clear();
+  to_empty_.clear();
+  for (auto& v : tl_fill_) to_fill_.insert(to_fill_.end(), v.begin(), v.end());
+  for (auto& v : tl_empty_) to_empty_.insert(to_empty_.end(), v.begin(), v.end());
+  std::sort(to_fill_.begin(), to_fill_.end());  // deterministic order whatever the thread count
+  std::sort(to_empty_.begin(), to_empty_.end());
+  conv_ = ConversionCounts{};
+  conv_.forced = forced;
+}
+
+// Step 3: neighbour conversions (Thuerey 2007 sec. 4.4.2). Sequential: the lists are short.
+template <class T, class Relax>
+void FreeSurfaceSolver<T, Relax>::convert_cells() {
+  using namespace d3q19;
+  const Grid& g = grid();
+  std::ptrdiff_t off[Q];
+  for (int i = 0; i < Q; ++i) off[i] = g.offset(c[i][0], c[i][1], c[i][2]);
+  // (a) filling wins: a neighbour of a filled cell is not emptied in the same step.
+  for (const std::size_t x : to_fill_)
+    for (int i = 1; i < Q; ++i) {
+      const std::size_t nb = resolve(x + off[i]);
+      if (flags_[nb] & fs::kToEmpty) { flags_[nb] &= std::uint8_t(~fs::kToEmpty); ++conv_.cancelled; }
+    }
+  to_empty_.erase(std::remove_if(to_empty_.begin(), to_empty_.end(),
+                                 [this](std::size_t x) { return !(flags_[x] & fs::kToEmpty); }),
+                  to_empty_.end());
+  // Excess of the converting cells, with their normals taken before any fill changes.
+  excess_.clear();
+  for (const std::size_t x : to_fill_) {
+    Excess e{x, mass_[x] - double(rho_[x]), {0, 0, 0}, true};
+    normal(x, e.n);
+    excess_.push_back(e);
+  }
+  for (const std::size_t x : to_empty_) {
+    Excess e{x, mass_[x], {0, 0, 0}, false};
+    normal(x, e.n);
+    excess_.push_back(e);
+  }
+  // (b) gas neighbours of filled cells become interface cells.
+  created_.clear();
+  for (const std::size_t x : to_fill_)
+    for (int i = 1; i < Q; ++i) {
+      const std::size_t nb = resolve(x + off[i]);
+      if (flags_[nb] != fs::kGas) continue;
+      flags_[nb] = fs::kInterface | fs::kNew;
+      mass_[nb] = 0.0;
+      fill_[nb] = 0.0;
+      created_.push_back(nb);
+    }
+  // ... initialised with the equilibrium of the average density and velocity of their
+  // liquid/interface neighbours (not other new cells).
+  for (const std::size_t x : created_) {
+    double r = 0.0, uu[3] = {0.0, 0.0, 0.0};
+    int n = 0;
+    for (int i = 1; i < Q; ++i) {
+      const std::size_t nb = resolve(x + off[i]);
+      const std::uint8_t fn = flags_[nb];
+      if (!(fn & (fs::kLiquid | fs::kInterface)) || (fn & fs::kNew)) continue;
+      r += double(rho_[nb]);
+      for (int d = 0; d < 3; ++d) uu[d] += double(u_[d][nb]);
+      ++n;
+    }
+    if (n > 0) { r /= n; for (double& v : uu) v /= n; }
+    else r = p_.rho_gas;
+    T ut[3] = {T(uu[0]), T(uu[1]), T(uu[2])}, seq[Q];
+    equilibrium_shifted(T(r - 1.0), T(r), ut, seq);
+    for (int i = 0; i < Q; ++i) f_[i][x] = seq[i];
+    rho_[x] = T(r);
+    for (int d = 0; d < 3; ++d) u_[d][x] = ut[d];
+    const auto cc = g.coords(x);
+    row_active_[std::size_t(cc[2]) * g.sy + cc[1]] = 1;
+  }
+  // (c) liquid neighbours of emptied cells become interface cells (keeping their mass).
+  for (const std::size_t x : to_empty_)
+    for (int i = 1; i < Q; ++i) {
+      const std::size_t nb = resolve(x + off[i]);
+      if (flags_[nb] == fs::kLiquid) flags_[nb] = fs::kInterface;
+    }
+  // (d) the converting cells take their new type.
+  for (const std::size_t x : to_fill_) { flags_[x] = fs::kLiquid; fill_[x] = 1.0; }
+  for (const std::size_t x : to_empty_) { flags_[x] = fs::kGas; fill_[x] = 0.0; }
+  for (const std::size_t x : created_) flags_[x] = fs::kInterface;
+  conv_.filled = to_fill_.size();
+  conv_.emptied = to_empty_.size();
+  conv_.created = created_.size();
+}
+
+// Step 4: excess mass along the normal (Thuerey 2007 eq. 4.9), to interface neighbours only.
+template <class T, class Relax>
+void FreeSurfaceSolver<T, Relax>::distribute_excess() {
+  using namespace d3q19;
+  const Grid& g = grid();
+  std::ptrdiff_t off[Q];
+  for (int i = 0; i < Q; ++i) off[i] = g.offset(c[i][0], c[i][1], c[i][2]);
+  for (const Excess& e : excess_) {
+    mass_[e.cell] = e.filled ? double(rho_[e.cell]) : 0.0;
+    std::size_t nbs[Q];
+    double wts[Q], wsum = 0.0;
+    int n = 0;
+    for (int i = 1; i < Q; ++i) {
+      const std::size_t nb = resolve(e.cell + off[i]);
+      if (flags_[nb] != fs::kInterface) continue;
+      bool dup = false;  // a periodic image can be reached by two links on tiny spans
+      for (int k = 0; k < n; ++k) dup |= nbs[k] == nb;
+      if (dup) continue;
+      const double cn = c[i][0] * e.n[0] + c[i][1] * e.n[1] + c[i][2] * e.n[2];
+      nbs[n] = nb;
+      wts[n] = std::max(0.0, e.filled ? cn : -cn);
+      wsum += wts[n];
+      ++n;
+    }
+    if (n == 0) { pool_ += e.amount; continue; }
+    if (!(wsum > 1e-12)) { for (int k = 0; k < n; ++k) wts[k] = 1.0; wsum = n; }
+    for (int k = 0; k < n; ++k) mass_[nbs[k]] += e.amount * (wts[k] / wsum);
+  }
+}
+
+// Step 5: work lists, fill levels, and the pool spread over the interface cells.
+template <class T, class Relax>
+void FreeSurfaceSolver<T, Relax>::finish_step() {
+  rebuild_spans();
+  const std::size_t nspans = spans_.size();
+  double share = 0.0;
+  if (pool_ != 0.0) {
+    std::size_t ni = 0;
+#pragma omp parallel for reduction(+ : ni) schedule(static)
+    for (std::size_t sp = 0; sp < nspans; ++sp)
+      for (std::uint32_t k = 0; k < spans_[sp].length; ++k) ni += flags_[spans_[sp].start + k] == fs::kInterface;
+    if (ni > 0) { share = pool_ / double(ni); pool_ -= share * double(ni); }
+  }
+#pragma omp parallel for schedule(static)
+  for (std::size_t sp = 0; sp < nspans; ++sp)
+    for (std::uint32_t k = 0; k < spans_[sp].length; ++k) {
+      const std::size_t cell = spans_[sp].start + k;
+      if (flags_[cell] != fs::kInterface) continue;
+      mass_[cell] += share;
+      fill_[cell] = std::clamp(mass_[cell] / double(rho_[cell]), 0.0, 1.0);
+    }
+}
+
+template <class T, class Relax>
+void FreeSurfaceSolver<T, Relax>::rebuild_spans() {
+  const Grid& g = grid();
+  spans_.clear();
+  spans_rows_ = 0;
+  active_cells_ = 0;
+  for (int z = 1; z <= g.nz; ++z)
+    for (int y = 1; y <= g.ny; ++y) {
+      auto& ra = row_active_[std::size_t(z) * g.sy + y];
+      if (!ra) continue;
+      ++spans_rows_;
+      const std::size_t row = g.index(0, y, z);
+      bool any = false;
+      int x = 1;
+      while (x <= g.nx) {
+        while (x <= g.nx && !(flags_[row + x] & (fs::kLiquid | fs::kInterface))) ++x;
+        const int start = x;
+        while (x <= g.nx && (flags_[row + x] & (fs::kLiquid | fs::kInterface))) ++x;
+        if (x > start) {
+          spans_.push_back({row + std::size_t(start), std::uint32_t(x - start)});
+          active_cells_ += std::size_t(x - start);
+          any = true;
+        }
+      }
+      if (!any) ra = 0;
+    }
+}
+
+template <class T, class Relax>
+double FreeSurfaceSolver<T, Relax>::total_mass() const {
+  double m = 0.0;
+  // Fixed order: the sum does not depend on the thread count.
+  for (const auto& sp : spans_)
+    for (std::uint32_t k = 0; k < sp.length; ++k) m += mass_[sp.start + k];
+  return m + pool_;
+}
+
+template <class T, class Relax>
+FreeSurfaceInvariants FreeSurfaceSolver<T, Relax>::invariants() const {
+  using namespace d3q19;
+  const Grid& g = grid();
+  FreeSurfaceInvariants r;
+  for (int z = 1; z <= g.nz; ++z)
+    for (int y = 1; y <= g.ny; ++y)
+      for (int x = 1; x <= g.nx; ++x) {
+        const std::size_t cell = g.index(x, y, z);
+        const std::uint8_t fl = flags_[cell];
+        if (fl & fs::kWall) continue;
+        if (fl == fs::kGas) { ++r.gas; continue; }
+        if (fl == fs::kLiquid) {
+          ++r.liquid;
+          for (int i = 1; i < Q; ++i)
+            if (flags_[resolve(cell + g.offset(c[i][0], c[i][1], c[i][2]))] == fs::kGas) { ++r.liquid_touching_gas; break; }
+        } else {
+          ++r.interface;
+          r.min_interface_fill = std::min(r.min_interface_fill, fill_[cell]);
+          r.max_interface_fill = std::max(r.max_interface_fill, fill_[cell]);
+          r.max_held_excess = std::max(r.max_held_excess, std::fabs(mass_[cell] - fill_[cell] * double(rho_[cell])));
+        }
+        if (!std::isfinite(mass_[cell]) || !std::isfinite(double(rho_[cell]))) r.finite = false;
+        for (int i = 0; i < Q; ++i)
+          if (!std::isfinite(double(f_[i][cell]))) r.finite = false;
+      }
+  return r;
+}
+
+template <class T, class Relax>
+std::array<double, 3> FreeSurfaceSolver<T, Relax>::wall_force(int wall) const {
+  using namespace d3q19;
+  const Grid& g = grid();
+  const int n[3] = {g.nx, g.ny, g.nz};
+  std::array<double, 3> F{0.0, 0.0, 0.0};
+  for (const auto& sp : spans_)
+    for (std::uint32_t k = 0; k < sp.length; ++k) {
+      const std::size_t cell = sp.start + k;
+      const auto x = g.coords(cell);
+      for (int i = 1; i < Q; ++i) {
+        const int p[3] = {x[0] + c[i][0], x[1] + c[i][1], x[2] + c[i][2]};
+        const std::size_t nb = g.index(p[0], p[1], p[2]);
+        const std::uint16_t wid = geo_.wall(geo_.periodic_image(p[0], p[1], p[2]));
+        if (wid >= Geometry::kPadding) continue;
+        const double mom = 2.0 * (double(f_[i][cell]) + w[i] * (1.0 - p_.rho_gas));
+        for (int d = 0; d < 3; ++d) {
+          std::uint16_t rec = wid;
+          if (!geo_.periodic()[d] && (p[d] == 0 || p[d] == n[d] + 1)) rec = geo_.face_wall(Face(2 * d + (p[d] == 0 ? 0 : 1)));
+          if (rec == wall) F[d] += mom * c[i][d];
+        }
+        (void)nb;
+      }
+    }
+  return F;
+}
+
+}  // namespace lbm

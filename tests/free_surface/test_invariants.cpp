@@ -1,0 +1,63 @@
+// Mass conservation and the flag invariants of the free surface (DESIGN 5.4) on a sloshing box:
+// a tilted liquid surface in a closed box under gravity, so that interface cells fill and empty
+// in every step. Checked after every step: no liquid cell touches gas, interface fill in [0,1],
+// total mass (including excess in flight) conserved to round-off.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "lbm/free_surface/free_surface_solver.hpp"
+
+using namespace lbm;
+
+namespace {
+
+template <class T>
+void run_sloshing(fs::Reconstruction rule, CollisionModel model, double tol) {
+  const int nx = 32, ny = 3, nz = 24;
+  FreeSurfaceParams p;
+  p.model = model;
+  p.tau = 0.55;
+  p.gravity = {0.0, 0.0, -2e-4};
+  p.reconstruction = rule;
+  // Walls on x and z, periodic span in y.
+  FreeSurfaceSolver<T> s(Geometry(Grid(nx, ny, nz), {false, true, false}, {0, 1, 2, 2, 3, 4}), p);
+  s.initialize([&](int x, int, int z, double& fill, double& rho, std::array<double, 3>& u) {
+    const double h = 8.0 + 8.0 * (x - 0.5) / nx;  // tilted surface from 8 to 16 cells
+    fill = std::clamp(h - (z - 1), 0.0, 1.0);
+    rho = 1.0;
+    u = {0.0, 0.0, 0.0};
+  });
+  const double m0 = s.total_mass();
+  double max_drift = 0.0;
+  std::size_t conversions = 0;
+  for (int n = 0; n < 1500; ++n) {
+    s.step();
+    conversions += s.last_conversions().filled + s.last_conversions().emptied;
+    const auto inv = s.invariants();
+    ASSERT_TRUE(inv.finite) << "step " << n;
+    ASSERT_EQ(inv.liquid_touching_gas, 0u) << "step " << n;
+    ASSERT_GE(inv.min_interface_fill, 0.0) << "step " << n;
+    ASSERT_LE(inv.max_interface_fill, 1.0) << "step " << n;
+    max_drift = std::max(max_drift, std::fabs(s.total_mass() - m0) / m0);
+  }
+  EXPECT_LT(max_drift, tol);
+  EXPECT_GT(conversions, 100u) << "the surface must move (cells converting) for the test to mean anything";
+  // The surface levels out: the slope has relaxed (left and right column heights close).
+  auto column = [&](int x) {
+    double h = 0;
+    for (int z = 1; z <= nz; ++z) h += s.fill(s.grid().index(x, 1, z));
+    return h;
+  };
+  ::testing::Test::RecordProperty("mass_drift", std::to_string(max_drift));
+  ::testing::Test::RecordProperty("conversions", std::to_string(conversions));
+  EXPECT_LT(std::fabs(column(2) - column(nx - 1)), 8.0);
+}
+
+}  // namespace
+
+TEST(FreeSurfaceInvariants, SloshingBoxDoubleGasLinks) { run_sloshing<double>(fs::Reconstruction::gas_links, CollisionModel::trt, 1e-12); }
+TEST(FreeSurfaceInvariants, SloshingBoxDoubleNormalRule) { run_sloshing<double>(fs::Reconstruction::gas_and_normal, CollisionModel::trt, 1e-12); }
+TEST(FreeSurfaceInvariants, SloshingBoxDoubleBGK) { run_sloshing<double>(fs::Reconstruction::gas_links, CollisionModel::bgk, 1e-12); }
+// Float populations: mass is still summed in double, exchange terms are exact differences of floats.
+TEST(FreeSurfaceInvariants, SloshingBoxFloat) { run_sloshing<float>(fs::Reconstruction::gas_links, CollisionModel::trt, 1e-10); }
