@@ -56,7 +56,9 @@ TEST(Breakage, HitParticlesBreakOthersSurvive) {
   // the coarse spheres then fall onto the bed where the grains were
   s.advance(20000, 2e-7);
   for (std::size_t i = 0; i < s.particles().size(); ++i) {
-    if (!s.particles().breakable[i]) EXPECT_LT(s.particles().x[i].z, 2 * rb + ru - 1e-4);
+    if (!s.particles().breakable[i]) {
+      EXPECT_LT(s.particles().x[i].z, 2 * rb + ru - 1e-4);
+    }
   }
 }
 

@@ -6,8 +6,11 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
 
 #include "dem/breakage.hpp"
+#include "dem/wall_load.hpp"
 #include "dem_test_util.hpp"
 
 using dem_test::material;
@@ -172,6 +175,33 @@ TEST(Walls, GateOpensAtItsTime) {
       EXPECT_NEAR(s.walls()[0].impulse.x / (s.particles().mass[0] * (1.0 - s.particles().v[0].x)), 1.0, 1e-6);
     }
   }
+}
+
+TEST(Walls, LoadRecorderSeriesMatchesImpulse) {
+  // a sphere bouncing on the bed (e = 0.5) and coming to rest: the recorded mean forces
+  // integrate to the bed's impulse and end at the sphere's weight
+  std::vector<dem::Material> m{material(1e7, 0.5, 0.5)};
+  dem::System s(m, {dem::make_plane("bed", {0, 0, 0}, {0, 0, 1}, 0)}, dem::Parameters{});
+  s.add_particle({{0, 0, 0.03}, 0.01, 0, false});
+  dem::WallLoadRecorder rec(s);
+  for (int k = 0; k < 500; ++k) {
+    s.advance(100, 1e-5);  // e.g. 100 DEM sub-steps per fluid step
+    rec.record(s);
+  }
+  ASSERT_EQ(rec.times().size(), 500u);
+  double iz = 0, t_prev = 0;
+  for (std::size_t k = 0; k < rec.times().size(); ++k) {
+    iz += rec.forces()[0][k].z * (rec.times()[k] - t_prev);
+    t_prev = rec.times()[k];
+  }
+  EXPECT_NEAR(iz / s.walls()[0].impulse.z, 1.0, 1e-12);
+  EXPECT_NEAR(-rec.forces()[0].back().z / (s.particles().mass[0] * 9.81), 1.0, 1e-3);
+  const auto path = (std::filesystem::temp_directory_path() / "dem_wall_load.csv").string();
+  rec.write_csv(path, s.walls());
+  std::ifstream in(path);
+  std::string header;
+  std::getline(in, header);
+  EXPECT_EQ(header, "t,bed_fx,bed_fy,bed_fz");
 }
 
 TEST(System, ExternalForceHeldOverSubSteps) {
