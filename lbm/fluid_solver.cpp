@@ -9,6 +9,8 @@
 #include "lbm/forcing.hpp"
 #include "lbm/periodic.hpp"
 #include "lbm/relaxation.hpp"
+#include "lbm/rheology/bind_rheology.hpp"
+#include "lbm/rheology/cell_policies.hpp"
 
 namespace lbm {
 
@@ -26,6 +28,15 @@ FluidSolver<T>::FluidSolver(Geometry geometry, const FluidParams& params)
   for (const auto& s : spans_) max_len = std::max<std::size_t>(max_len, s.length);
   scratch_.allocate(omp_get_max_threads(), max_len);
   if (params_.per_cell_tau) omega_.assign(g.cells(), T(1.0 / params_.tau));
+  if (params_.rheology.active()) {
+    if (params_.per_cell_tau) throw std::invalid_argument("FluidSolver: per_cell_tau and a rheology provider are exclusive");
+    params_.rheology.validate();
+    rheo_.state.assign(g.cells(), std::uint8_t(0));
+    if (params_.rheology.per_cell_fields) {
+      rheo_.multiplier.assign(g.cells(), T(1));
+      rheo_.density.assign(g.cells(), T(1));
+    }
+  }
   initialize([](int, int, int, double& rho, std::array<double, 3>& u) { rho = 1.0; u = {0.0, 0.0, 0.0}; });
   select_kernel();
 }
@@ -47,31 +58,34 @@ void FluidSolver<T>::initialize(const std::function<void(int, int, int, double&,
 }
 
 template <class T>
-template <class Col, class Relax, class Force>
-void FluidSolver<T>::run(const Col& col, const Relax& relax, const Force& force) {
-  periodic_copy(geometry_.grid(), geometry_.periodic(), f_);
-  bounce_back_.apply(f_);
-  stream_collide(geometry_.grid(), f_, g_, spans_, col, relax, force, scratch_, params_.streaming_stores);
-  f_.swap(g_);
-  ++steps_;
+void FluidSolver<T>::select_kernel() {
+  if (params_.rheology.active()) {
+    rheology::bind_rheology(*this, rheology::BindArgs<T>{params_.rheology, params_.tau, rheo_.multiplier.data(),
+                                                         rheo_.density.data(), rheo_.state.data()});
+    return;
+  }
+  if (omega_.empty()) bind_relaxation(ConstantOmega<T>{T(1.0 / params_.tau)});
+  else bind_relaxation(FieldOmega<T>{omega_.data()});
 }
 
 template <class T>
-void FluidSolver<T>::select_kernel() {
-  const bool has_g = params_.gravity[0] != 0.0 || params_.gravity[1] != 0.0 || params_.gravity[2] != 0.0;
-  const UniformAcceleration<T> acc{{T(params_.gravity[0]), T(params_.gravity[1]), T(params_.gravity[2])}};
-  const ConstantOmega<T> constant{T(1.0 / params_.tau)};
-  // One branch per combination, taken once here; each lambda is a distinct kernel instantiation.
-  auto with_collision = [&](auto relax) {
-    auto with_force = [&](auto col) {
-      if (has_g) kernel_ = [this, col, relax, acc] { run(col, relax, acc); };
-      else kernel_ = [this, col, relax] { run(col, relax, NoForce<T>{}); };
-    };
-    if (params_.model == CollisionModel::bgk) with_force(BGK{});
-    else with_force(TRT{params_.magic});
-  };
-  if (omega_.empty()) with_collision(constant);
-  else with_collision(FieldOmega<T>{omega_.data()});
+RheologyStats FluidSolver<T>::rheology_stats() const {
+  RheologyStats r;
+  if (rheo_.state.empty()) return r;
+  std::size_t capped = 0, high = 0, low = 0;
+#pragma omp parallel for reduction(+ : capped, high, low) schedule(static)
+  for (std::size_t s = 0; s < spans_.size(); ++s)
+    for (std::uint32_t k = 0; k < spans_[s].length; ++k) {
+      const std::uint8_t v = rheo_.state[spans_[s].start + k];
+      capped += (v & rheology::kCapped) != 0;
+      high += (v & rheology::kClampedHigh) != 0;
+      low += (v & rheology::kClampedLow) != 0;
+    }
+  r.cells = fluid_cells_;
+  r.capped = capped;
+  r.clamped_high = high;
+  r.clamped_low = low;
+  return r;
 }
 
 template <class T>
@@ -123,7 +137,8 @@ std::array<double, 3> FluidSolver<T>::total_momentum() const {
 
 template <class T>
 std::size_t FluidSolver<T>::memory_bytes() const {
-  return f_.bytes() + g_.bytes() + omega_.size() * sizeof(T) + geometry_.grid().cells() * sizeof(std::uint16_t);
+  return f_.bytes() + g_.bytes() + omega_.size() * sizeof(T) + geometry_.grid().cells() * sizeof(std::uint16_t) +
+         rheo_.state.size() + (rheo_.multiplier.size() + rheo_.density.size()) * sizeof(T);
 }
 
 template class FluidSolver<float>;

@@ -10,7 +10,11 @@
 #include "lbm/bounce_back.hpp"
 #include "lbm/collision.hpp"
 #include "lbm/geometry.hpp"
+#include "lbm/forcing.hpp"
+#include "lbm/periodic.hpp"
 #include "lbm/populations.hpp"
+#include "lbm/rheology/rheology_fields.hpp"
+#include "lbm/rheology/rheology_params.hpp"
 #include "lbm/stream_collide.hpp"
 
 namespace lbm {
@@ -22,6 +26,9 @@ struct FluidParams {
   bool per_cell_tau = false;        // allocate a per-cell tau field (else one constant)
   std::array<double, 3> gravity{0.0, 0.0, 0.0};  // body acceleration, lattice units
   bool streaming_stores = true;     // non-temporal stores of the written populations
+  // Rheology / LES through the relaxation time (DESIGN 5.5; lbm/rheology/). When active() the
+  // relaxation provider is chosen from it once, and per_cell_tau must be off.
+  RheologyParams rheology{};
 };
 
 template <class T>
@@ -54,11 +61,43 @@ class FluidSolver {
   bool has_tau_field() const { return !omega_.empty(); }
   void set_tau(std::size_t cell, double tau) { omega_.at(cell) = T(1.0 / tau); }
 
+  // Rheology (only when params.rheology.active()). The per-cell viscosity multiplier M and
+  // density rho_f (lattice, rho_f/rho_ref) exist only with params.rheology.per_cell_fields:
+  // the kinematic viscosity of a cell is M mu(gamma_dot) / rho_f.
+  bool has_rheology_fields() const { return !rheo_.multiplier.empty(); }
+  void set_viscosity_multiplier(std::size_t cell, double m) { rheo_.multiplier.at(cell) = T(m); }
+  void set_fluid_density(std::size_t cell, double rho_f) { rheo_.density.at(cell) = T(rho_f); }
+  // State of each cell during the last step (rheology::CellState bits), nullptr without rheology.
+  const std::uint8_t* rheology_state() const { return rheo_.state.empty() ? nullptr : rheo_.state.data(); }
+  // Capped / clamped cell counts of the last step: to be reported each output step.
+  RheologyStats rheology_stats() const;
+
   std::size_t memory_bytes() const;
+
+  // Binds the step to a relaxation provider; the collision model and the forcing are chosen
+  // here from the params, once per scene (used by select_kernel and lbm/rheology/bind_*.cpp).
+  template <class Relax>
+  void bind_relaxation(const Relax& relax) {
+    const bool has_g = params_.gravity[0] != 0.0 || params_.gravity[1] != 0.0 || params_.gravity[2] != 0.0;
+    const UniformAcceleration<T> acc{{T(params_.gravity[0]), T(params_.gravity[1]), T(params_.gravity[2])}};
+    // One branch per combination, taken once here; each lambda is a distinct kernel instantiation.
+    auto with_force = [&](auto col) {
+      if (has_g) kernel_ = [this, col, relax, acc] { run(col, relax, acc); };
+      else kernel_ = [this, col, relax] { run(col, relax, NoForce<T>{}); };
+    };
+    if (params_.model == CollisionModel::bgk) with_force(BGK{});
+    else with_force(TRT{params_.magic});
+  }
 
  private:
   template <class Col, class Relax, class Force>
-  void run(const Col& col, const Relax& relax, const Force& force);
+  void run(const Col& col, const Relax& relax, const Force& force) {
+    periodic_copy(geometry_.grid(), geometry_.periodic(), f_);
+    bounce_back_.apply(f_);
+    stream_collide(geometry_.grid(), f_, g_, spans_, col, relax, force, scratch_, params_.streaming_stores);
+    f_.swap(g_);
+    ++steps_;
+  }
   void select_kernel();
 
   Geometry geometry_;
@@ -69,6 +108,7 @@ class FluidSolver {
   std::size_t fluid_cells_ = 0;
   RowScratch<T> scratch_;
   std::vector<T> omega_;
+  RheologyFields<T> rheo_;
   std::function<void()> kernel_;
   long steps_ = 0;
 };
