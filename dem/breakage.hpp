@@ -16,6 +16,11 @@ struct BreakageParams {
   double crushing_strength = 0.0;  // sigma_c [Pa]
   double weibull_modulus = 0.0;    // m; 0 = every particle has sigma_c
   std::uint64_t seed = 1;
+  // Contact forces are multiplied by this before the comparison with F_c. With Young's modulus
+  // scaled by s (Parameters::young_scale), Hertz impact peak forces scale as s^(2/5)
+  // (F_max ~ Y*^(2/5) m*^(3/5) R*^(1/5) v^(6/5)) while static loads do not change: impact-driven
+  // breakage at the real stiffness is recovered with force_scale = s^(-2/5); 1 compares raw forces.
+  double force_scale = 1.0;
 };
 
 struct BreakageEvent {

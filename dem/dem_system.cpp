@@ -366,9 +366,10 @@ void System::compute_forces_impl(double dt) {
 void System::apply_breakage() {
   if (prm_.breakage.criterion == BreakageCriterion::none) return;
   const std::size_t n = p_.size();
+  const double fs = prm_.breakage.force_scale;
   std::vector<std::uint8_t> keep;
   for (std::size_t i = 0; i < n; ++i) {
-    if (!p_.breakable[i] || !(p_.fn_max[i] > p_.crush_force[i])) continue;
+    if (!p_.breakable[i] || !(fs * p_.fn_max[i] > p_.crush_force[i])) continue;
     if (keep.empty()) keep.assign(n, 1);
     keep[i] = 0;
     BreakageEvent e;
@@ -378,7 +379,7 @@ void System::apply_breakage() {
     e.velocity = p_.v[i];
     e.material = p_.material[i];
     e.time = t_;
-    e.force = p_.fn_max[i];
+    e.force = fs * p_.fn_max[i];
     broken_volume_ += e.volume;
     if (listener_) listener_(e);
     events_.push_back(e);

@@ -62,6 +62,33 @@ TEST(Breakage, HitParticlesBreakOthersSurvive) {
   }
 }
 
+// Young's modulus scaled by 1e-3: impact forces drop by (1e-3)^(2/5) = 0.063, so nothing breaks
+// at F_c = 0.2 F_hit unless force_scale = s^(-2/5) restores the real-stiffness peak.
+TEST(Breakage, YoungScaleCompensation) {
+  const auto mats = dem::load_materials(std::string(DEBRIS_SOURCE_DIR) + "/data/materials/table1.toml");
+  const int U = static_cast<int>(dem::material_index(mats, "unbreakable"));
+  const int B = static_cast<int>(dem::material_index(mats, "breakable"));
+  const int W = static_cast<int>(dem::material_index(mats, "wall"));
+  const double rb = 0.006, ru = 0.01, v0 = 2.0, s_young = 1e-3;
+  const dem::PairTable pt(mats);
+  const double mb = mats[B].density * 4.0 / 3.0 * std::numbers::pi * rb * rb * rb;
+  const double mu_ = mats[U].density * 4.0 / 3.0 * std::numbers::pi * ru * ru * ru;
+  const double f_hit = dem::hertz_peak_force(mb * mu_ / (mb + mu_), rb * ru / (rb + ru), pt(U, B).y_eff, v0);
+  for (double fscale : {1.0, std::pow(s_young, -0.4)}) {
+    dem::Parameters prm;
+    prm.young_scale = s_young;
+    prm.breakage.criterion = dem::BreakageCriterion::max_normal_force;
+    prm.breakage.crushing_strength = 0.2 * f_hit / (4 * rb * rb);
+    prm.breakage.force_scale = fscale;
+    prm.time_step.expected_impact_speed = v0;
+    dem::System s(mats, {dem::make_plane("bed", {0, 0, 0}, {0, 0, 1}, W)}, prm);
+    s.add_particle({{0, 0, rb}, rb, B, true});
+    s.add_particle({{0, 0, 2 * rb + ru + 1e-4}, ru, U, false, {0, 0, -v0}});
+    s.advance(5000, 2e-6);  // 10 ms: longer than the whole (softened) contact
+    EXPECT_EQ(s.broken_volume() > 0.0, fscale > 1.0) << "force_scale " << fscale;
+  }
+}
+
 TEST(Breakage, WeibullStrengthsReproducible) {
   dem::BreakageParams b;
   b.criterion = dem::BreakageCriterion::max_normal_force;
