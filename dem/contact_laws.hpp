@@ -74,12 +74,10 @@ inline Vec3 tangential_history(Vec3& shear, Vec3 vtr, Vec3 n, double dt, double 
 // spring on the tangential part of the relative rotation, kr = kt R*^2, plastic limit mu_r R* |Fn|.
 // w_rel = omega_i - omega_j (omega_i for a wall). Updates the stored spring torque `r_torque` and
 // returns the torque on i (j receives the opposite).
-// LIGGGHTS' EPSD2 has no dashpot (c_r = 0). Undamped, the relative rolling mode of two touching
-// spheres is pumped parametrically by normal oscillations (kr varies with dn; seen as growing
-// rotational jitter in resting columns), so an optional viscous part of the EPSD model is
-// offered: M_d = -c_r w_t while the spring is below its limit, c_r = eta_r 2 sqrt(I_r kr),
+// LIGGGHTS' EPSD2 has no dashpot (c_r = 0). The viscous part of the EPSD model is available as
+// an option: M_d = -c_r w_t while the spring is below its limit, c_r = eta_r 2 sqrt(I_r kr),
 // I_r = 1 / (1/(1.4 m_i r_i^2) + 1/(1.4 m_j r_j^2)) (Wensrich & Katterfeld 2012, eq. 9-10;
-// LIGGGHTS rolling_model_epsd). Pass c_r = 0 for LIGGGHTS' EPSD2.
+// LIGGGHTS rolling_model_epsd). The argument is eta_r 2 sqrt(I_r); pass 0 for LIGGGHTS' EPSD2.
 inline Vec3 rolling_epsd2(Vec3& r_torque, Vec3 w_rel, Vec3 n, double dt, double kt, double r_eff, double mu_r,
                           double fn, double c_r_over_sqrt_kr = 0.0) {
   const Vec3 wt = w_rel - dot(w_rel, n) * n;

@@ -101,3 +101,45 @@ TEST(Energy, UndampedObliqueCollisionConservesEnergy) {
   ASSERT_GT(steps, 100);
   EXPECT_NEAR(s.kinetic_energy() / e0, 1.0, 1e-5);
 }
+
+// The stateless laws against hand-computed values.
+TEST(ContactLaws, FormulasByHand) {
+  const double y = 3e6, g = 1.1e6, beta = dem::restitution_beta(0.5), reff = 0.004, meff = 0.002, dn = 1e-4;
+  const double c = -2.0 * std::sqrt(5.0 / 6.0) * beta;
+  const dem::NormalContact nc =
+      dem::hertz_normal(y, g, c * std::sqrt(2 * y), c * std::sqrt(8 * g), reff, meff, dn, -0.3);
+  const double s = std::sqrt(reff * dn);
+  EXPECT_NEAR(nc.kn, 4.0 / 3.0 * y * s, 1e-9);
+  EXPECT_NEAR(nc.kt, 8 * g * s, 1e-9);
+  const double gn = c * std::sqrt(2 * y * s * meff);  // -2 sqrt(5/6) beta sqrt(S_n m*)
+  EXPECT_NEAR(nc.fn, nc.kn * dn + gn * 0.3, 1e-12);
+  EXPECT_NEAR(nc.gamma_t, c * std::sqrt(8 * g * s * meff), 1e-12);
+
+  // tangential: sticking (damped), then sliding at the Coulomb limit with the spring rescaled
+  dem::Vec3 shear{};
+  const dem::Vec3 n{0, 0, 1}, vt{0.01, 0, 0};
+  dem::Vec3 ft = dem::tangential_history(shear, vt, n, 1e-4, 1000.0, 2.0, 0.5, 10.0);
+  EXPECT_NEAR(shear.x, 1e-6, 1e-18);
+  EXPECT_NEAR(ft.x, -1000.0 * 1e-6 - 2.0 * 0.01, 1e-15);
+  shear = {0.02, 0, 0.001};  // would give 20 N > mu Fn = 5 N; normal part projected away
+  ft = dem::tangential_history(shear, {}, n, 1e-4, 1000.0, 2.0, 0.5, 10.0);
+  EXPECT_NEAR(ft.x, -5.0, 1e-12);
+  EXPECT_NEAR(shear.x, 0.005, 1e-15);
+  EXPECT_EQ(shear.z, 0.0);
+
+  // EPSD2: spring kt R*^2 on the tangential relative rotation, capped at mu_r R* |Fn|
+  dem::Vec3 rt{};
+  dem::Vec3 m = dem::rolling_epsd2(rt, {0, 2.0, 5.0}, n, 1e-4, 1000.0, 0.01, 0.1, 10.0);
+  EXPECT_NEAR(m.y, -1000.0 * 1e-4 * 1e-4 * 2.0, 1e-15);
+  EXPECT_EQ(m.z, 0.0);  // torsion ignored
+  const dem::Vec3 md = dem::rolling_epsd2(rt, {0, 2.0, 0}, n, 0.0, 1000.0, 0.01, 0.1, 10.0, 0.3);
+  EXPECT_NEAR(md.y, m.y - 0.3 * std::sqrt(1000.0 * 1e-4) * 2.0, 1e-15);  // optional dashpot
+  dem::Vec3 big{0, 1.0, 0};
+  m = dem::rolling_epsd2(big, {}, n, 1e-4, 1000.0, 0.01, 0.1, 10.0);
+  EXPECT_NEAR(m.y, -0.1 * 0.01 * 10.0, 1e-15);  // plastic limit
+
+  // CDT: -mu_r R* kn dn w/|w|, torsional part removed
+  m = dem::rolling_cdt({3.0, 0, 4.0}, n, 0.01, 0.1, 10.0);
+  EXPECT_NEAR(m.x, -0.1 * 0.01 * 10.0 * 0.6, 1e-15);
+  EXPECT_NEAR(m.z, 0.0, 1e-15);
+}

@@ -118,8 +118,8 @@ TEST(Walls, RestingColumnLoadsBedWithItsWeight) {
     s.advance(10000, 1e-5);
     const double fz = (s.walls()[0].impulse.z - i0.z) / (s.time() - t0);  // mean bed load over 0.1 s
     EXPECT_NEAR(-fz / weight, 1.0, 0.005) << "bed load " << -fz << " N, weight " << weight << " N";
-    // instantaneous load: slow, lightly damped modes of the leaning chain (and, with EPSD2, a
-    // small rotational jitter, see rolling_epsd2) still ring at the percent level after 0.7 s
+    // instantaneous load: the leaning chain still creeps (rolling resistance slows its final
+    // collapse; potential energy goes into rotation) and rings at the percent level after 0.7 s
     EXPECT_NEAR(-s.walls()[0].force.z / weight, 1.0, 0.03);
     int touching_tube = 0;
     for (int k = 1; k < 5; ++k) touching_tube += s.walls()[k].contacts;
