@@ -184,13 +184,15 @@ void System::compute_forces_impl(double dt) {
   wall_force_thread_.assign(static_cast<std::size_t>(nthreads) * nw, Vec3{});
   wall_count_thread_.assign(static_cast<std::size_t>(nthreads) * nw, 0);
   contacts_thread_.assign(nthreads, 0);
-  std::vector<std::uint8_t> wall_on(nw);
-  for (int k = 0; k < nw; ++k) wall_on[k] = walls_[k].active_at(t_) ? 1 : 0;
+  wall_on_.resize(nw);
+  for (int k = 0; k < nw; ++k) wall_on_[k] = walls_[k].active_at(t_) ? 1 : 0;
+  const std::uint8_t* wall_on = wall_on_.data();
 
   // block boundaries: cost(i) = pair entries + wall entries + 2 per particle before row i
   const ContactList& PL = nl_.pairs;
   const ContactList& WL = nl_.wall_contacts;
-  std::vector<std::int64_t> bnd(nthreads + 1, n);
+  block_.assign(nthreads + 1, n);
+  std::int64_t* bnd = block_.data();
   bnd[0] = 0;
   {
     auto cost = [&](std::int64_t i) {

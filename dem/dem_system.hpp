@@ -134,6 +134,8 @@ class System {
   std::vector<int> wall_count_thread_;
   std::vector<std::size_t> contacts_thread_;
   std::vector<std::int64_t> perm_;
+  std::vector<std::int64_t> block_;     // thread block boundaries of the last force evaluation
+  std::vector<std::uint8_t> wall_on_;   // walls active at the current time
 };
 
 }  // namespace dem

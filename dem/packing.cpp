@@ -164,7 +164,8 @@ PackingResult pack_release_box(const std::vector<Material>& mats_in, const Packi
                           make_plane("x_max", hi, {-1, 0, 0}, wm), make_plane("y_min", lo, {0, 1, 0}, wm),
                           make_plane("y_max", hi, {0, -1, 0}, wm)};
   Parameters prm;
-  prm.gravity = {0.0, 0.0, -s.gravity};
+  const double gl = norm(s.gravity_direction);
+  prm.gravity = gl > 0.0 ? s.gravity_direction * (s.gravity / gl) : Vec3{0.0, 0.0, -s.gravity};
   prm.time_step.expected_impact_speed = std::sqrt(2.0 * s.gravity * res.insertion_height);
   System sys(mats, walls, prm);
   for (const ParticleInit& p : res.particles) sys.add_particle(p);

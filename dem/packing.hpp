@@ -38,7 +38,10 @@ struct PackingSpec {
   std::uint64_t seed = 1;
   double insertion_fraction = 0.30;  // solid fraction of the loose inserted column (sets its height)
   // settling
-  double gravity = 9.81;
+  double gravity = 9.81;               // |g| [m/s^2]
+  // Direction of gravity while settling; (0,0,0) = -z. In the channel frame (bed z = 0, x down the
+  // slope) pass (sin 35, 0, -cos 35) to settle the box as it stands on the slope, against its gate.
+  Vec3 gravity_direction{0.0, 0.0, 0.0};
   double settle_friction = 0.0;       // particle-particle and wall friction while settling
   double settle_young = 5e7;          // Young's modulus used while settling [Pa] (speed; overlaps < 0.5%)
   double settle_restitution = 0.3;
