@@ -25,10 +25,15 @@ template <class T>
 inline void equilibrium_shifted(T drho, T rho, const T* u, T* seq) {
   using namespace d3q19;
   const T usq = T(1.5) * (u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
-#pragma GCC unroll 19
-  for (int i = 0; i < Q; ++i) {
+  seq[0] = T(w[0]) * (drho - rho * usq);
+  // Opposite pairs share the even part and flip the odd one: c_ibar . u = -c_i . u.
+#pragma GCC unroll 9
+  for (int i = 1; i <= 9; ++i) {
     const T cu = T(c[i][0]) * u[0] + T(c[i][1]) * u[1] + T(c[i][2]) * u[2];
-    seq[i] = T(w[i]) * (drho + rho * (T(3) * cu + T(4.5) * cu * cu - usq));
+    const T even = T(w[i]) * (drho + rho * (T(4.5) * cu * cu - usq));
+    const T odd = T(w[i]) * rho * T(3) * cu;
+    seq[i] = even + odd;
+    seq[i + 9] = even - odd;
   }
 }
 

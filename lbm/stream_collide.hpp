@@ -71,7 +71,20 @@ void stream_collide(const Grid& g, const Populations<T>& src, Populations<T>& ds
       const std::size_t base = spans[sp].start;
       const std::size_t n = spans[sp].length;
       const T* row_in[Q];
-      for (int i = 0; i < Q; ++i) row_in[i] = in[i] + (std::ptrdiff_t(base) + pull[i]);
+      T* row_out[Q];
+      for (int i = 0; i < Q; ++i) {
+        row_in[i] = in[i] + (std::ptrdiff_t(base) + pull[i]);
+        row_out[i] = streaming_stores ? buf[i] : out[i] + base;  // direct stores without streaming
+      }
+      // Software prefetch of the next span's 19 source rows: with 38 streams per thread the
+      // hardware prefetchers lose track; this keeps the loads ahead of the arithmetic.
+      if (sp + 1 < nspans) {
+        const std::size_t nb = spans[sp + 1].start, nn = spans[sp + 1].length;
+        for (int i = 0; i < Q; ++i) {
+          const T* p = in[i] + (std::ptrdiff_t(nb) + pull[i]);
+          for (std::size_t k = 0; k < nn; k += 64 / sizeof(T)) __builtin_prefetch(p + k, 0, 0);
+        }
+      }
 #pragma GCC ivdep
       for (std::size_t k = 0; k < n; ++k) {
         const std::size_t cell = base + k;
@@ -89,14 +102,10 @@ void stream_collide(const Grid& g, const Populations<T>& src, Populations<T>& ds
         const T omega = relax_t(cell, s, seq, rho, u, F);
         col_t.collide(s, seq, omega, u, F);
 #pragma GCC unroll 19
-        for (int i = 0; i < Q; ++i) buf[i][k] = s[i];
+        for (int i = 0; i < Q; ++i) row_out[i][k] = s[i];
       }
-      if (streaming_stores) {
+      if (streaming_stores)
         for (int i = 0; i < Q; ++i) stream_store(out[i] + base, buf[i], n);
-      } else {
-        for (int i = 0; i < Q; ++i)
-          for (std::size_t k = 0; k < n; ++k) out[i][base + k] = buf[i][k];
-      }
     }
     stream_fence();
   }
