@@ -180,11 +180,19 @@ PackingResult pack_release_box(const std::vector<Material>& mats_in, const Packi
   d_mean /= std::max<std::size_t>(n, 1);
   const double ke_scale = std::max<std::size_t>(n, 1) * m_mean * s.gravity * std::max(d_mean, 1e-300);
   const double t_fall = std::sqrt(2.0 * res.insertion_height / s.gravity);
+  bool arrested = false;
   while (sys.time() < s.max_time) {
     sys.advance(s.check_every, dt);
     res.settle_steps += s.check_every;
     res.ke_ratio = sys.kinetic_energy() / ke_scale;
-    if (sys.time() > t_fall && res.ke_ratio < s.ke_threshold) {
+    if (!arrested && sys.time() > t_fall && (res.ke_ratio < s.compact_ke || sys.time() > 0.5 * s.max_time)) {
+      arrested = true;  // phase 2: freeze the compacted packing with friction
+      res.compact_time = sys.time();
+      for (int a = 0; a < static_cast<int>(mats.size()); ++a)
+        for (int b = a; b < static_cast<int>(mats.size()); ++b)
+          sys.pairs().set(a, b, s.settle_restitution, s.arrest_friction, 0.0);
+    }
+    if (arrested && res.ke_ratio < s.ke_threshold) {
       res.converged = true;
       break;
     }

@@ -8,8 +8,10 @@
 // (cases 5-8), i.e. a solid fraction of 0.598-0.631 of the 0.5 x 0.4 x 0.3 m box. Frictional
 // spheres (mu = 0.7) settle to ~0.58-0.60 at best, so cases 2-8 cannot fill only 0.3 m at the
 // paper's friction; random close packing of this bidisperse mix is ~0.64-0.66. The generator
-// therefore settles with the friction of `settle_friction` (default 0: frictionless, dense) and
-// reports the height reached; counts are never changed.
+// therefore settles in two phases: frictionless compaction (`settle_friction`, default 0) until
+// the kinetic energy falls below `compact_ke`, then friction `arrest_friction` is switched on to
+// freeze that dense packing until the kinetic energy is below `ke_threshold`. It reports the
+// height reached and the packing fractions; counts are never changed.
 #include <array>
 #include <cstdint>
 #include <vector>
@@ -42,7 +44,10 @@ struct PackingSpec {
   // Direction of gravity while settling; (0,0,0) = -z. In the channel frame (bed z = 0, x down the
   // slope) pass (sin 35, 0, -cos 35) to settle the box as it stands on the slope, against its gate.
   Vec3 gravity_direction{0.0, 0.0, 0.0};
-  double settle_friction = 0.0;       // particle-particle and wall friction while settling
+  double settle_friction = 0.0;       // friction during compaction (phase 1)
+  double arrest_friction = 0.5;       // friction switched on to arrest the packing (phase 2)
+  double compact_ke = 1e-3;           // phase 1 ends when KE / (N m_mean g d_mean) < compact_ke
+                                      // (after the fall time) or at max_time / 2
   double settle_young = 5e7;          // Young's modulus used while settling [Pa] (speed; overlaps < 0.5%)
   double settle_restitution = 0.3;
   double dt = 0.0;                    // <= 0: 0.8 x the time-step limit
@@ -60,6 +65,7 @@ struct PackingResult {
   double fraction_bed = 0.0;            // solid_volume / (footprint x bed_height)
   double fraction_bulk = 0.0;           // measured by point sampling away from walls and top
   double settle_time = 0.0;             // simulated [s]
+  double compact_time = 0.0;            // end of the frictionless phase [s]
   int settle_steps = 0;
   double ke_ratio = 0.0;                // final KE / (N m_mean g d_mean)
   bool converged = false;               // ke_ratio < ke_threshold before max_time
