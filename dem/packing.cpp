@@ -28,6 +28,12 @@ const Table2Case& table2_case(int id) {
   return table2_cases()[id - 1];
 }
 
+double fines_fraction_table2(const Table2Case& c, double d_b, double d_u, double box_volume) {
+  const double vb = c.n_breakable * std::numbers::pi / 6.0 * d_b * d_b * d_b;
+  const double vs = vb + c.n_unbreakable * std::numbers::pi / 6.0 * d_u * d_u * d_u;
+  return vb / (vb + (box_volume - vs));
+}
+
 namespace {
 
 // Uniform hash grid over a box with linked lists, for overlap and point queries.

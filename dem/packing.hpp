@@ -28,7 +28,14 @@ struct Table2Case {
   double v_fines;  // as printed in the paper (fraction)
 };
 // Table 2 of the seed paper (cases 1-8).
+// Its v_fines column is reproduced to the printed 0.01% by
+//   v_fines = V_b / (V_b + (V_box - V_s)),  V_box = 0.5 x 0.4 x 0.3 m^3,
+// V_b the volume of all breakable particles, V_s that of all solids: all breakable particles
+// turned to fines and mixed with the pore water of the solid box only (not the 0.1 m of water
+// above it). See fines_fraction_table2().
 const std::array<Table2Case, 8>& table2_cases();
+double fines_fraction_table2(const Table2Case& c, double d_breakable = 0.012, double d_unbreakable = 0.02,
+                             double box_volume = 0.5 * 0.4 * 0.3);
 const Table2Case& table2_case(int id);  // throws std::out_of_range for id outside 1..8
 
 struct PackingSpec {

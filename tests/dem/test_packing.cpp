@@ -60,6 +60,13 @@ TEST(Packing, Table2CountsExactForAllCases) {
   EXPECT_THROW(dem::table2_case(9), std::out_of_range);
 }
 
+// Table 2's v_fines = V_b / (V_b + pore volume of the 0.5 x 0.4 x 0.3 m solid box): this
+// reproduces every printed value, which also confirms the counts and the two diameters.
+TEST(Packing, Table2FinesFractionsFollowFromCounts) {
+  for (const dem::Table2Case& c : dem::table2_cases())
+    EXPECT_NEAR(dem::fines_fraction_table2(c), c.v_fines, 0.00005) << "case " << c.id;
+}
+
 TEST(Packing, SameSeedSamePacking) {
   const auto m = mats();
   auto run = [&](std::uint64_t seed) {
