@@ -27,7 +27,7 @@ template <class T> void bind_herschel_bulkley(FluidSolver<T>& s, const BindArgs<
 template <class T, class Law>
 void bind_law(FluidSolver<T>& s, const BindArgs<T>& a, const Law& law) {
   const T c2 = T(a.p.smagorinsky_constant * a.p.smagorinsky_constant);
-  const T tmin = T(a.p.tau_min), tmax = T(a.p.tau_max);
+  const T tmin = T(a.p.tau_min - 0.5), tmax = T(a.p.tau_max - 0.5);  // in x = tau - 1/2
   const CellFlags flags{a.state};
   if (a.p.per_cell_fields) {
     const PerCellFields<T> cells{a.multiplier, a.density};

@@ -5,6 +5,7 @@
 // with LES, the Smagorinsky c2 = C_s^2 (Delta = 1). The relaxation time must reproduce the
 // viscosity of the law at the strain rate it produces itself:
 //   G(tau) = tau - 1/2 - 3 [ a mu(b/tau) + c2 b/tau ] = 0,            tau in [tau_min, tau_max],
+// solved for x = tau - 1/2 in [x_min, x_max] = [tau_min - 1/2, tau_max - 1/2],
 // with mu(gamma_dot) capped at mu_max when the scene regularises by a cap. No stale tau is used.
 //   Newtonian            mu = mu_0                                   closed form (quadratic with LES)
 //   Bingham              mu = tau_0/gd + mu_p  (Bingham 1922)        closed form (linear / quadratic)
@@ -21,73 +22,82 @@
 
 namespace lbm::rheology {
 
+// The solve works in x = tau - 1/2 = 3 nu, not tau: for water-like viscosities (tau - 1/2 ~ 1e-5)
+// tau itself would carry only ~11 significant digits of nu in double (and ~2 in float).
 template <class T>
 struct Solved {
-  T tau;
+  T x;  // tau - 1/2
   std::uint8_t state;
+  T tau() const { return x + T(0.5); }
 };
 
 template <class T>
-inline Solved<T> clamp_tau(T tau, std::uint8_t state, T tau_min, T tau_max) {
-  if (!(tau <= tau_max)) return {tau_max, std::uint8_t(state | kClampedHigh)};  // also catches +inf
-  if (tau < tau_min) return {tau_min, std::uint8_t(state | kClampedLow)};
-  return {tau, state};
+inline Solved<T> clamp_x(T x, std::uint8_t state, T x_min, T x_max) {
+  if (!(x <= x_max)) return {x_max, std::uint8_t(state | kClampedHigh)};  // also catches +inf
+  if (x < x_min) return {x_min, std::uint8_t(state | kClampedLow)};
+  return {x, state};
 }
 
-// Positive root of  p t^2 - A t - D = 0  (p > 0, A > 0, D >= 0), stable form.
+// Non-negative root of  p x^2 + q x + r = 0  with p > 0, r <= 0, without cancellation.
 template <class T>
-inline T quadratic_root(T p, T A, T D) {
-  return (A + std::sqrt(A * A + T(4) * p * D)) / (T(2) * p);
+inline T quadratic_root(T p, T q, T r) {
+  const T d = std::sqrt(q * q - T(4) * p * r);
+  return q <= T(0) ? (d - q) / (T(2) * p) : T(-2) * r / (q + d);
 }
 
 template <class T>
 struct Newtonian {
   T mu0;
-  // G = t - 1/2 - 3 a mu0 - 3 c2 b / t  =>  t^2 - (1/2 + 3 a mu0) t - 3 c2 b = 0.
+  // G = t - 1/2 - 3 a mu0 - 3 c2 b / t. With t = x + 1/2, x0 = 3 a mu0, D = 3 c2 b:
+  //   x^2 + (1/2 - x0) x - (x0/2 + D) = 0   (the Smagorinsky quadratic of Hou et al. 1996 in x).
   template <bool LES>
-  inline Solved<T> solve(T b, T a, T c2, T tau_min, T tau_max) const {
-    const T A = T(0.5) + T(3) * a * mu0;
-    const T tau = LES ? quadratic_root(T(1), A, T(3) * c2 * b) : A;
-    return clamp_tau(tau, kYielded, tau_min, tau_max);
+  inline Solved<T> solve(T b, T a, T c2, T x_min, T x_max) const {
+    const T x0 = T(3) * a * mu0;
+    const T x = LES ? quadratic_root(T(1), T(0.5) - x0, -(T(0.5) * x0 + T(3) * c2 * b)) : x0;
+    return clamp_x(x, kYielded, x_min, x_max);
   }
 };
 
-// Bingham with the bi-viscous cap (mu_max = +inf for no cap). With e = b - 3 a tau_0:
-//   yielded branch  G1 = t (e/b) - A - 3 c2 b/t,  A = 1/2 + 3 a mu_p:  t1 = A b/e  (no LES), or the
-//                   positive root of (e/b) t^2 - A t - 3 c2 b = 0;  no root when e <= 0 (unyielded);
-//   capped branch   G2 = t - Ac - 3 c2 b/t,  Ac = 1/2 + 3 a mu_max:  t2 = Ac, or the quadratic root.
-// Both branches increase in t and G = max(G1, G2) (the cap is a min on mu), so tau = min(t1, t2).
+// Bingham with the bi-viscous cap (mu_max = +inf for no cap). With e = b - 3 a tau_0, p = e/b:
+//   yielded branch  G1 = t p - A - 3 c2 b/t,  A = 1/2 + 3 a mu_p; no root when e <= 0 (unyielded);
+//                   no LES: x1 = (3 a mu_p b + 3/2 a tau_0)/e;  LES: p x^2 + (p - A) x + (p/4 - A/2 - D) = 0;
+//   capped branch   G2 = t - Ac - 3 c2 b/t,  Ac = 1/2 + 3 a mu_max:  x2 = 3 a mu_max, or the quadratic.
+// Both branches increase in t and G = max(G1, G2) (the cap is a min on mu), so x = min(x1, x2).
 template <class T>
 struct Bingham {
   T tau0, mu_p, mu_max;
   template <bool LES>
-  inline Solved<T> solve(T b, T a, T c2, T tau_min, T tau_max) const {
+  inline Solved<T> solve(T b, T a, T c2, T x_min, T x_max) const {
     const T inf = std::numeric_limits<T>::infinity();
     const T e = b - T(3) * a * tau0;
-    const T A = T(0.5) + T(3) * a * mu_p, Ac = T(0.5) + T(3) * a * mu_max;
-    T t1 = inf, t2;
+    const T xp = T(3) * a * mu_p, xc = T(3) * a * mu_max, D = T(3) * c2 * b;
+    T x1 = inf, x2;
     if (LES) {
-      if (e > T(0)) t1 = b * (A + std::sqrt(A * A + T(12) * c2 * e)) / (T(2) * e);
-      t2 = quadratic_root(T(1), Ac, T(3) * c2 * b);
+      if (e > T(0)) {
+        const T p = e / b, A = T(0.5) + xp;
+        x1 = quadratic_root(p, p - A, T(0.25) * p - T(0.5) * A - D);
+      }
+      x2 = quadratic_root(T(1), T(0.5) - xc, -(T(0.5) * xc + D));
     } else {
-      if (e > T(0)) t1 = A * b / e;
-      t2 = Ac;
+      if (e > T(0)) x1 = (xp * b + T(1.5) * a * tau0) / e;
+      x2 = xc;
     }
-    const bool capped = !(t1 < t2);
-    return clamp_tau(capped ? t2 : t1, capped ? std::uint8_t(kCapped) : std::uint8_t(kYielded), tau_min, tau_max);
+    const bool capped = !(x1 < x2);
+    return clamp_x(capped ? x2 : x1, capped ? std::uint8_t(kCapped) : std::uint8_t(kYielded), x_min, x_max);
   }
 };
 
-// Bracketed (safeguarded) Newton on G(tau) over [tau_min, tau_max] (rtsafe, Press et al.,
-// Numerical Recipes 3rd ed., sec. 9.4): a Newton step that leaves the current sign-change bracket,
-// or a non-positive slope, is replaced by bisection; converges to |dt| <= 4 eps t.
+// Bracketed (safeguarded) Newton on G(x) = x - 3 nu(b/(x + 1/2)) over [x_min, x_max] (rtsafe,
+// Press et al., Numerical Recipes 3rd ed., sec. 9.4): a Newton step that leaves the current
+// sign-change bracket, or a non-positive slope, is replaced by bisection; stops at |dx| <= 4 eps x.
 // `law.mu(gd, dmu)` returns the uncapped apparent viscosity and d mu / d gd.
 template <bool LES, class Law, class T>
-inline Solved<T> solve_bracketed(const Law& law, T b, T a, T c2, T tau_min, T tau_max) {
+inline Solved<T> solve_bracketed(const Law& law, T b, T a, T c2, T x_min, T x_max) {
   constexpr T gd_floor = T(1e-20);
   std::uint8_t st = kYielded;
-  // G and dG/dt at t; dgd/dt = -gd/t.
-  auto G = [&](T t, T& dG) {
+  // G and dG/dx at x; dgd/dx = -gd/t.
+  auto G = [&](T x, T& dG) {
+    const T t = x + T(0.5);
     T gd = b / t;
     const bool floored = !(gd > gd_floor);
     if (floored) gd = gd_floor;
@@ -98,32 +108,32 @@ inline Solved<T> solve_bracketed(const Law& law, T b, T a, T c2, T tau_min, T ta
     T nu = a * mu, dnu = a * dmu;
     if (LES) { nu += c2 * gd; dnu += c2; }
     dG = floored ? T(1) : T(1) + T(3) * dnu * gd / t;
-    return t - T(0.5) - T(3) * nu;
+    return x - T(3) * nu;
   };
   T dhi, dlo;
-  const T ghi = G(tau_max, dhi);
-  if (!(ghi > T(0))) return {tau_max, std::uint8_t(st | kClampedHigh)};
+  const T ghi = G(x_max, dhi);
+  if (!(ghi > T(0))) return {x_max, std::uint8_t(st | kClampedHigh)};
   const std::uint8_t st_hi = st;
-  const T glo = G(tau_min, dlo);
-  if (!(glo < T(0))) return {tau_min, std::uint8_t(st | kClampedLow)};
-  T lo = tau_min, hi = tau_max;
+  const T glo = G(x_min, dlo);
+  if (!(glo < T(0))) return {x_min, std::uint8_t(st | kClampedLow)};
+  T lo = x_min, hi = x_max;
   // Start from the end where Newton converges monotonically: the high end for a convex G
   // (shear thinning, yield stress), the low end for a concave one (shear thickening).
-  T t, g, dg;
-  if (law.start_high()) { t = hi; g = ghi; dg = dhi; st = st_hi; }
-  else { t = lo; g = glo; dg = dlo; }
+  T x, g, dg;
+  if (law.start_high()) { x = hi; g = ghi; dg = dhi; st = st_hi; }
+  else { x = lo; g = glo; dg = dlo; }
   constexpr T tol = T(4) * std::numeric_limits<T>::epsilon();
   for (int it = 0; it < 200; ++it) {
-    T tn = t - g / dg;
-    if (!(dg > T(0)) || !(tn > lo && tn < hi)) tn = T(0.5) * (lo + hi);
-    const T step = tn - t;
-    t = tn;
-    g = G(t, dg);
-    if (g == T(0) || std::fabs(step) <= tol * t) break;
-    if (g < T(0)) lo = t; else hi = t;
-    if (hi - lo <= tol * t) break;
+    T xn = x - g / dg;
+    if (!(dg > T(0)) || !(xn > lo && xn < hi)) xn = T(0.5) * (lo + hi);
+    const T step = xn - x;
+    x = xn;
+    g = G(x, dg);
+    if (g == T(0) || std::fabs(step) <= tol * x) break;
+    if (g < T(0)) lo = x; else hi = x;
+    if (hi - lo <= tol * x) break;
   }
-  return {t, st};
+  return {x, st};
 }
 
 template <class T>
@@ -137,8 +147,8 @@ struct PowerLaw {
   inline bool unyielded(T, T) const { return false; }
   inline bool start_high() const { return n <= T(1); }
   template <bool LES>
-  inline Solved<T> solve(T b, T a, T c2, T tau_min, T tau_max) const {
-    return solve_bracketed<LES>(*this, b, a, c2, tau_min, tau_max);
+  inline Solved<T> solve(T b, T a, T c2, T x_min, T x_max) const {
+    return solve_bracketed<LES>(*this, b, a, c2, x_min, x_max);
   }
 };
 
@@ -154,8 +164,8 @@ struct HerschelBulkley {
   inline bool unyielded(T, T) const { return false; }  // only through the cap
   inline bool start_high() const { return true; }
   template <bool LES>
-  inline Solved<T> solve(T b, T a, T c2, T tau_min, T tau_max) const {
-    return solve_bracketed<LES>(*this, b, a, c2, tau_min, tau_max);
+  inline Solved<T> solve(T b, T a, T c2, T x_min, T x_max) const {
+    return solve_bracketed<LES>(*this, b, a, c2, x_min, x_max);
   }
 };
 
@@ -175,8 +185,8 @@ struct HerschelBulkleyPapanastasiou {
   inline bool unyielded(T gd, T mu) const { return mu * gd < tau0; }
   inline bool start_high() const { return n <= T(1); }
   template <bool LES>
-  inline Solved<T> solve(T b, T a, T c2, T tau_min, T tau_max) const {
-    return solve_bracketed<LES>(*this, b, a, c2, tau_min, tau_max);
+  inline Solved<T> solve(T b, T a, T c2, T x_min, T x_max) const {
+    return solve_bracketed<LES>(*this, b, a, c2, x_min, x_max);
   }
 };
 

@@ -19,18 +19,18 @@ template <class T, class Law, bool LES, class Cells = rheology::UniformCells<T>,
 struct RheologyOmega {
   Law law;
   T c2;  // C_s^2 (used only when LES)
-  T tau_min, tau_max;
+  T x_min, x_max;  // tau_min - 1/2, tau_max - 1/2
   Cells cells{};
   Flags flags{};
 
-  // tau for given b = tau gamma_dot and cell scale a (exposed for tests).
-  inline rheology::Solved<T> solve(T b, T a) const { return law.template solve<LES>(b, a, c2, tau_min, tau_max); }
+  // x = tau - 1/2 for given b = tau gamma_dot and cell scale a (exposed for tests).
+  inline rheology::Solved<T> solve(T b, T a) const { return law.template solve<LES>(b, a, c2, x_min, x_max); }
 
   inline T operator()(std::size_t cell, const T* s, const T* seq, T rho, const T* u, const T* F) const {
     const T b = rheology::strain_rate_times_tau(s, seq, rho, u, F);
-    const rheology::Solved<T> r = law.template solve<LES>(b, cells(cell), c2, tau_min, tau_max);
+    const rheology::Solved<T> r = law.template solve<LES>(b, cells(cell), c2, x_min, x_max);
     flags(cell, r.state);
-    return T(1) / r.tau;
+    return T(1) / (r.x + T(0.5));
   }
 };
 
