@@ -1,0 +1,1 @@
+debris_add_test(test_analysis SOURCES test_impact_analysis.cpp LIBS debris_coupling)
