@@ -42,6 +42,7 @@
 //
 // Total mass = sum over liquid+interface cells of m, plus the pool: conserved to round-off, because
 // every link's exchange is computed antisymmetrically and every conversion moves mass, never makes it.
+// Small boxes (tests) run single-threaded: OpenMP regions are entered only above a few 10^4 cells.
 // All quantities in lattice units; mass, fill and excess in double whatever T is (DESIGN 5.1).
 #include <omp.h>
 
@@ -301,7 +302,7 @@ template <class T, class Relax>
 void FreeSurfaceSolver<T, Relax>::periodic_exchange() {
   const std::size_t n = periodic_pairs_.size();
   if (n == 0) return;
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n > 65536)
   for (std::size_t k = 0; k < n; ++k) {
     const auto [gh, im] = periodic_pairs_[k];
     const std::uint8_t fl = flags_[im] & fs::kTypeMask;
@@ -328,7 +329,7 @@ void FreeSurfaceSolver<T, Relax>::kernel(const Col& col) {
   const bool use_normal = p_.reconstruction == fs::Reconstruction::gas_and_normal;
   const T grav[3] = {T(p_.gravity[0]), T(p_.gravity[1]), T(p_.gravity[2])};
   const T rhoG = T(p_.rho_gas);
-#pragma omp parallel
+#pragma omp parallel if (active_cells_ > 32768)
   {
     const Col col_t = col;
     const Relax relax_t = relax_;
@@ -419,7 +420,7 @@ void FreeSurfaceSolver<T, Relax>::mark_conversions() {
   const double kappa = p_.hysteresis;
   const std::size_t nspans = spans_.size();
   std::size_t forced = 0;
-#pragma omp parallel reduction(+ : forced)
+#pragma omp parallel reduction(+ : forced) if (active_cells_ > 65536)
   {
     auto& lf = tl_fill_[omp_get_thread_num()];
     auto& le = tl_empty_[omp_get_thread_num()];
@@ -570,12 +571,12 @@ void FreeSurfaceSolver<T, Relax>::finish_step() {
   double share = 0.0;
   if (pool_ != 0.0) {
     std::size_t ni = 0;
-#pragma omp parallel for reduction(+ : ni) schedule(static)
+#pragma omp parallel for reduction(+ : ni) schedule(static) if (active_cells_ > 65536)
     for (std::size_t sp = 0; sp < nspans; ++sp)
       for (std::uint32_t k = 0; k < spans_[sp].length; ++k) ni += flags_[spans_[sp].start + k] == fs::kInterface;
     if (ni > 0) { share = pool_ / double(ni); pool_ -= share * double(ni); }
   }
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (active_cells_ > 65536)
   for (std::size_t sp = 0; sp < nspans; ++sp)
     for (std::uint32_t k = 0; k < spans_[sp].length; ++k) {
       const std::size_t cell = spans_[sp].start + k;

@@ -1,1 +1,128 @@
+// Dam break against Martin & Moyce (1952): convergence with resolution, the invariants over a
+// whole run, and the hard case (real viscosity of water, the surge hitting the far wall).
+//
+// Every run here is the Martin & Moyce case (a = 0.05715 m, n^2 = 2) with water at its real
+// viscosity (1e-3 Pa s, so tau - 1/2 = 2e-5 ... 2e-4 over the resolutions) on TRT + Smagorinsky
+// (C_s = 0.17), a thin periodic span, no-slip walls, u_lb = 0.1 at 2 m/s (acoustic scaling).
+//
+// Gate delay: the experiment's gate takes a finite time to clear the column, the simulation
+// releases it instantly. We do NOT fit a delay: we use the published shift of the Lethe dam-break
+// example (simulated T + 0.175 compared with the measured T, noted in the reference CSV header),
+// i.e. Z_sim(T_exp - 0.175) is compared with Z_exp(T_exp). The unshifted errors are printed too.
 #include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+
+#include "lbm/free_surface/dam_break.hpp"
+
+using namespace lbm;
+using namespace lbm::fs;
+
+namespace {
+const std::string kFront = std::string(DEBRIS_SOURCE_DIR) + "/data/reference/martin_moyce_1952_front.csv";
+const std::string kHeight = std::string(DEBRIS_SOURCE_DIR) + "/data/reference/martin_moyce_1952_height.csv";
+constexpr double kGateDelayT = 0.175;
+
+std::vector<std::array<double, 2>> front_curve(const DamBreakResult& r) {
+  std::vector<std::array<double, 2>> c;
+  for (const auto& s : r.samples) c.push_back({s.T, s.Z});
+  return c;
+}
+std::vector<std::array<double, 2>> height_curve(const DamBreakResult& r) {
+  std::vector<std::array<double, 2>> c;
+  for (const auto& s : r.samples) c.push_back({s.tau, s.H});
+  return c;
+}
+
+DamBreakSetup case_at(double cells_per_a) {
+  DamBreakSetup s;
+  s.cells_per_a = cells_per_a;
+  s.length = 5 * s.a;
+  s.height = 2.5 * s.a;
+  s.span_cells = 1;
+  s.end_T = 3.2;
+  s.sample_dT = 0.02;
+  return s;
+}
+
+void expect_invariants(const DamBreakResult& r, const char* what) {
+  EXPECT_TRUE(r.finite) << what;
+  EXPECT_LT(r.max_mass_drift, 1e-10) << what;
+  EXPECT_EQ(r.max_liquid_touching_gas, 0u) << what;
+  EXPECT_GE(r.min_fill, 0.0) << what;
+  EXPECT_LE(r.max_fill, 1.0) << what;
+}
+}  // namespace
+
+TEST(DamBreak, ConvergesToMartinMoyce) {
+  const auto ref = read_reference(kFront, "MM_table2", "T", "Z");
+  const auto refh = read_reference(kHeight, "MM_table6", "tau", "H");
+  const std::vector<double> res = {8, 16, 32, 64};
+  std::vector<DamBreakResult> runs;
+  for (double n : res) {
+    runs.push_back(run_dam_break(case_at(n)));
+    expect_invariants(runs.back(), "convergence run");
+  }
+  const auto fine = front_curve(runs.back());
+  std::vector<double> err_ref, err_fine;
+  std::printf("  a/dx   RMS(Z) vs MM (T<=3, gate delay %.3f)   unshifted   RMS(H) vs MM   RMS(Z) vs finest   wall s\n", kGateDelayT);
+  for (std::size_t k = 0; k < res.size(); ++k) {
+    const auto fc = front_curve(runs[k]);
+    err_ref.push_back(rms_error(fc, ref, 3.0, kGateDelayT));
+    const double unshifted = rms_error(fc, ref, 3.0, 0.0);
+    const double eh = rms_error(height_curve(runs[k]), refh, 3.0 / std::sqrt(2.0), kGateDelayT / std::sqrt(2.0));
+    err_fine.push_back(k + 1 < res.size() ? rms_difference(fc, fine, 0.2, 3.0, 0.02) : 0.0);
+    std::printf("  %4g   %.4f                                 %.4f      %.4f         %.4f             %.2f\n", res[k], err_ref[k], unshifted, eh,
+                err_fine[k], runs[k].wall_seconds);
+  }
+  // Error against the experiment falls with resolution, the finest is within 0.15.
+  for (std::size_t k = 1; k < res.size(); ++k) EXPECT_LT(err_ref[k], err_ref[k - 1]) << "a/dx = " << res[k];
+  EXPECT_LT(err_ref.back(), 0.15);
+  // Self-convergence against the finest run: least-squares slope of log e over log dx.
+  double sx = 0, sy = 0, sxx = 0, sxy = 0;
+  const int m = int(res.size()) - 1;
+  for (int k = 0; k < m; ++k) {
+    const double x = std::log(1.0 / res[k]), y = std::log(err_fine[k]);
+    sx += x; sy += y; sxx += x * x; sxy += x * y;
+  }
+  const double order = (m * sxy - sx * sy) / (m * sxx - sx * sx);
+  std::printf("  self-convergence order (vs a/dx = %g): %.2f\n", res.back(), order);
+  EXPECT_GE(order, 0.8);
+  ::testing::Test::RecordProperty("order", std::to_string(order));
+}
+
+// Hard case: real viscosity of water at the finest CI resolution of the invariant runs, with a
+// short tank so that the surge hits the far wall, runs up and falls back (T up to 8).
+TEST(DamBreak, RealViscosityHittingFarWallStaysSane) {
+  DamBreakSetup s = case_at(32);
+  s.length = 3 * s.a;
+  s.span_cells = 2;
+  s.end_T = 8.0;
+  s.sample_dT = 0.05;
+  const auto r = run_dam_break(s);
+  std::printf("  %s\n", r.summary().c_str());
+  expect_invariants(r, "hard case");
+  EXPECT_LT(r.stability.tau - 0.5, 1e-4);  // really water: tau - 1/2 ~ 1e-4 at this resolution
+  // The front reached the far wall.
+  double zmax = 0, umax = 0;
+  for (const auto& m : r.samples) { zmax = std::max(zmax, m.Z); umax = std::max(umax, m.max_speed); }
+  EXPECT_NEAR(zmax, 3.0, 0.05);
+  // Bounded velocities: the run-up jet at the far wall is the fastest flow (several times the free-fall
+  // speed sqrt(2 g 2a) = 1.5 m/s); it must stay below the lattice limit u_lb = 0.3 (6 m/s here).
+  const auto uc = dam_break_units(s);
+  EXPECT_LT(uc.velocity_to_lattice(umax), 0.3);
+  std::printf("  max speed %.2f m/s (u_lb %.3f)\n", umax, uc.velocity_to_lattice(umax));
+}
+
+// Single precision populations keep the mass (summed in double) over a whole dam break too.
+TEST(DamBreak, FloatKeepsMassAndInvariants) {
+  DamBreakSetup s = case_at(16);
+  s.single_precision = true;
+  const auto r = run_dam_break(s);
+  EXPECT_LT(r.max_mass_drift, 1e-9);
+  EXPECT_EQ(r.max_liquid_touching_gas, 0u);
+  const auto ref = read_reference(kFront, "MM_table2", "T", "Z");
+  EXPECT_LT(rms_error(front_curve(r), ref, 3.0, kGateDelayT), 0.35);
+}

@@ -1,0 +1,73 @@
+#pragma once
+// OpenVDB frames (DESIGN section 9): one .vdb file per output time holding sparse grids over the
+// same set of active voxels (liquid + interface cells), in world coordinates. Plain header: no
+// OpenVDB type appears here (its headers cost 20-45 s per translation unit), all of OpenVDB lives
+// in io/vdb_frames.cpp.
+//
+//   io::VdbFrame f;
+//   f.voxel_size = dx;  f.origin = {x0, y0, z0};        // world centre of voxel (0,0,0), metres
+//   f.voxels = {{i, j, k}, ...};                         // active voxels
+//   f.add_scalar("fill", fills);                          // -> FloatGrid "fill"
+//   f.add_vector("velocity", velocities, "m/s");          // -> Vec3SGrid "velocity"
+//   io::write_vdb_frame("out/frame_000010.vdb", f);       // temp file + rename: never half-written
+//
+// More per-voxel grids (fines, solid_fraction, density) are further add_scalar/add_vector calls;
+// particles will be a further member (a point set with per-point attributes), written as an
+// OpenVDB PointDataGrid in the same file.
+#include <array>
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace io {
+
+class VdbError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct VdbFrame {
+  double voxel_size = 1.0;                 // m
+  std::array<double, 3> origin{0, 0, 0};   // world position of the centre of voxel (0,0,0), m
+  std::vector<std::array<int, 3>> voxels;  // active voxel coordinates (index space)
+
+  struct Scalar {
+    std::string name, unit;
+    std::vector<float> values;  // one per voxel
+  };
+  struct Vector {
+    std::string name, unit;
+    std::vector<std::array<float, 3>> values;  // one per voxel, world axes
+  };
+  std::vector<Scalar> scalars;
+  std::vector<Vector> vectors;
+  std::vector<std::pair<std::string, std::string>> metadata;  // file-level string metadata
+  double time = 0.0;                                          // s, stored as file metadata "time"
+
+  void add_scalar(std::string name, std::vector<float> v, std::string unit = "") {
+    scalars.push_back({std::move(name), std::move(unit), std::move(v)});
+  }
+  void add_vector(std::string name, std::vector<std::array<float, 3>> v, std::string unit = "") {
+    vectors.push_back({std::move(name), std::move(unit), std::move(v)});
+  }
+};
+
+// Writes every grid of the frame (values at inactive voxels are the background 0). Throws VdbError
+// if a grid's size does not match the voxel list or the file cannot be written; on error nothing
+// is left at `path`.
+void write_vdb_frame(const std::string& path, const VdbFrame& frame);
+
+// Reads back a frame written by write_vdb_frame: the voxels are the active voxels of the first
+// grid, in a deterministic (sorted) order, and every FloatGrid / Vec3SGrid is sampled at them.
+VdbFrame read_vdb_frame(const std::string& path);
+
+// Summary of the grids in a file: (name, type, active voxel count).
+struct VdbGridInfo {
+  std::string name, type;
+  std::uint64_t active_voxels = 0;
+};
+std::vector<VdbGridInfo> vdb_grid_info(const std::string& path);
+
+}  // namespace io
