@@ -71,7 +71,10 @@ class System {
   const std::vector<Material>& materials() const { return mats_; }
   PairTable& pairs() { return pairs_; }  // e.g. override e/mu/mu_r of one pair
   const Parameters& parameters() const { return prm_; }
-  Parameters& parameters() { return prm_; }  // gravity may change between steps
+  // Live between steps: gravity, rolling, rolling_damping, skin, sort_every, check_time_step,
+  // time_step, breakage.criterion/force_scale. Fixed at construction: young_scale (pair table);
+  // crushing forces are drawn when a particle is added.
+  Parameters& parameters() { return prm_; }
 
   double time() const { return t_; }
   void set_time(double t) { t_ = t; }

@@ -217,6 +217,21 @@ PackingResult pack_release_box(const std::vector<Material>& mats_in, const Packi
   for (const ParticleInit& q : res.particles) top = std::max(top, q.position.z + q.radius - lo.z);
   res.bed_height = top;
   res.fraction_bed = res.solid_volume / (area * top);
+  {  // rough free surface: mean of the column-wise highest tops
+    const double cell = std::max(s.d_unbreakable, s.d_breakable);
+    const int nx = std::max(1, static_cast<int>(s.box_size.x / cell)), ny = std::max(1, static_cast<int>(s.box_size.y / cell));
+    std::vector<double> col(static_cast<std::size_t>(nx) * ny, 0.0);
+    for (const ParticleInit& q : res.particles) {
+      const int ix = std::clamp(static_cast<int>((q.position.x - lo.x) / s.box_size.x * nx), 0, nx - 1);
+      const int iy = std::clamp(static_cast<int>((q.position.y - lo.y) / s.box_size.y * ny), 0, ny - 1);
+      double& c = col[static_cast<std::size_t>(iy) * nx + ix];
+      c = std::max(c, q.position.z + q.radius - lo.z);
+    }
+    double sum = 0.0;
+    for (double c : col) sum += c;
+    res.surface_height = sum / col.size();
+    res.fraction_surface = res.solid_volume / (area * res.surface_height);
+  }
   const double dm = std::max(s.d_unbreakable, s.d_breakable);
   const Vec3 blo{lo.x + 2 * dm, lo.y + 2 * dm, lo.z + 2 * dm}, bhi{hi.x - 2 * dm, hi.y - 2 * dm, lo.z + top - 3 * dm};
   res.fraction_bulk = (bhi.z > blo.z) ? sampled_fraction(res.particles, blo, bhi, 200000, s.seed) : 0.0;

@@ -53,7 +53,7 @@ struct PackingSpec {
   Vec3 gravity_direction{0.0, 0.0, 0.0};
   double settle_friction = 0.0;       // friction during compaction (phase 1)
   double arrest_friction = 0.5;       // friction switched on to arrest the packing (phase 2)
-  double compact_ke = 1e-3;           // phase 1 ends when KE / (N m_mean g d_mean) < compact_ke
+  double compact_ke = 3e-4;           // phase 1 ends when KE / (N m_mean g d_mean) < compact_ke
                                       // (after the fall time) or at max_time / 2
   double settle_young = 5e7;          // Young's modulus used while settling [Pa] (speed; overlaps < 0.5%)
   double settle_restitution = 0.3;
@@ -68,8 +68,10 @@ struct PackingResult {
   double solid_volume = 0.0;            // m^3
   double insertion_height = 0.0;        // height of the loose column [m]
   double bed_height = 0.0;              // highest sphere top above box_lo.z [m]
+  double surface_height = 0.0;          // mean over d_max x d_max columns of the highest sphere top [m]
   double fraction_nominal = 0.0;        // solid_volume / box volume
   double fraction_bed = 0.0;            // solid_volume / (footprint x bed_height)
+  double fraction_surface = 0.0;        // solid_volume / (footprint x surface_height)
   double fraction_bulk = 0.0;           // measured by point sampling away from walls and top
   double settle_time = 0.0;             // simulated [s]
   double compact_time = 0.0;            // end of the frictionless phase [s]

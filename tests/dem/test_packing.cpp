@@ -108,10 +108,12 @@ TEST(Packing, DISABLED_FullSettleAllCases) {
   for (const dem::Table2Case& c : dem::table2_cases()) {
     dem::PackingSpec s = spec_for(c.id, 1);
     const dem::PackingResult r = dem::pack_release_box(m, s);
-    std::printf("case %d: N_b %d N_u %d | V_s %.5f m^3 | nominal %.4f | bed height %.4f m | bed fraction %.4f | "
-                "bulk fraction %.4f | settled %d (KE ratio %.2e after %.2f s, %d steps)\n",
+    std::printf("case %d: N_b %d N_u %d | V_s %.5f m^3 | nominal %.4f | top %.4f m (fraction %.4f) | mean surface "
+                "%.4f m (fraction %.4f) | bulk fraction %.4f | settled %d (KE ratio %.2e, compaction until %.2f s, "
+                "total %.2f s, %d steps)\n",
                 c.id, c.n_breakable, c.n_unbreakable, r.solid_volume, r.fraction_nominal, r.bed_height,
-                r.fraction_bed, r.fraction_bulk, r.converged, r.ke_ratio, r.settle_time, r.settle_steps);
+                r.fraction_bed, r.surface_height, r.fraction_surface, r.fraction_bulk, r.converged, r.ke_ratio,
+                r.compact_time, r.settle_time, r.settle_steps);
     std::fflush(stdout);
     EXPECT_TRUE(r.converged);
   }
