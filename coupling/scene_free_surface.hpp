@@ -1,0 +1,35 @@
+#pragma once
+// Scene keys of the free-surface effect and of the dam-break case (docs/free_surface.md), read
+// through the validated reader (coupling/scene_reader.hpp): unknown keys, wrong types and values
+// out of range are SceneErrors naming file, key, value and what is accepted.
+#include <string>
+
+#include "coupling/scene_reader.hpp"
+#include "lbm/free_surface/cell_flags.hpp"
+#include "lbm/free_surface/dam_break.hpp"
+
+namespace scene {
+
+struct FreeSurfaceOptions {
+  lbm::fs::Reconstruction reconstruction = lbm::fs::Reconstruction::gas_links;
+  double hysteresis = 1e-3;
+  double isolated_fill = 1.0;
+};
+
+// The [free_surface] table: reconstruction = "gas_links" | "gas_and_normal", hysteresis in [0, 0.1],
+// isolated_fill in [0, 1]. Calls finish() on the table.
+FreeSurfaceOptions parse_free_surface(const Table& t);
+
+struct DamBreakScene {
+  std::string file, name, description;
+  lbm::fs::DamBreakSetup setup;
+  std::string front_csv, front_dataset, height_csv, height_dataset;  // paths resolved against `base`
+  double gate_delay_T = 0.175, compare_T_max = 3.0;
+};
+
+// Whole dam-break scene file (tables scene, dam_break, fluid, time, collision, turbulence,
+// free_surface, reference). Relative reference paths are resolved against `base_dir`.
+DamBreakScene load_dam_break_scene(const std::string& path, const std::string& base_dir);
+DamBreakScene parse_dam_break_scene(const SceneReader& reader, const std::string& base_dir);
+
+}  // namespace scene
