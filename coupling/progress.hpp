@@ -10,8 +10,9 @@ namespace coupling {
 
 class Progress {
  public:
-  explicit Progress(double end_time, double min_interval_s = 0.5)
-      : end_(end_time), min_dt_(min_interval_s), tty_(isatty(fileno(stderr))), t0_(clock::now()), last_(t0_) {}
+  // `rate_unit` names what `updates` counts, e.g. "MLUPS" (cells) or "M particle-steps/s".
+  explicit Progress(double end_time, std::string rate_unit = "MLUPS", double min_interval_s = 0.5)
+      : unit_(std::move(rate_unit)), end_(end_time), min_dt_(min_interval_s), tty_(isatty(fileno(stderr))), t0_(clock::now()), last_(t0_) {}
 
   // `t` simulated seconds done; `updates` cell (or particle) updates since the start.
   void update(double t, double updates, const std::string& extra, bool force = false) {
@@ -22,9 +23,9 @@ class Progress {
     const double wall = std::chrono::duration<double>(now - t0_).count();
     const double frac = end_ > 0 ? std::min(1.0, t / end_) : 1.0;
     const double eta = frac > 0 ? wall * (1.0 - frac) / frac : 0.0;
-    std::fprintf(stderr, "%st = %.4g / %.4g s (%5.1f%%) | elapsed %s | ETA %s | %.1f MLUPS%s%s", tty_ ? "\r\033[K" : "", t, end_,
+    std::fprintf(stderr, "%st = %.4g / %.4g s (%5.1f%%) | elapsed %s | ETA %s | %.2f %s%s%s", tty_ ? "\r\033[K" : "", t, end_,
                  100.0 * frac, hms(wall).c_str(), hms(eta).c_str(), wall > 0 ? updates / wall / 1e6 : 0.0,
-                 extra.empty() ? "" : " | ", extra.c_str());
+                 unit_.c_str(), extra.empty() ? "" : " | ", extra.c_str());
     if (!tty_) std::fprintf(stderr, "\n");
     std::fflush(stderr);
   }
@@ -41,6 +42,7 @@ class Progress {
     std::snprintf(b, sizeof b, "%02ld:%02ld:%02ld", v / 3600, (v / 60) % 60, v % 60);
     return b;
   }
+  std::string unit_;
   double end_, min_dt_;
   bool tty_;
   clock::time_point t0_, last_;

@@ -1,11 +1,22 @@
 #include "coupling/scene.hpp"
 
 #include <cmath>
+#include <filesystem>
 #include <sstream>
 
 namespace scene {
 
 namespace {
+// A path in a scene is relative to the repository root when it exists there, else to the scene's folder.
+std::string resolve_path(const std::string& p, const std::string& scene_file) {
+  namespace fs = std::filesystem;
+  if (fs::path(p).is_absolute()) return p;
+  const fs::path here = fs::path(scene_file).parent_path() / p;
+  if (fs::exists(here)) return here.string();
+  for (fs::path up = fs::absolute(scene_file).parent_path(); !up.empty() && up != up.root_path(); up = up.parent_path())
+    if (fs::exists(up / p)) return (up / p).string();
+  return p;
+}
 const Range positive{0.0, 1e300, false, true};
 const Range non_negative{0.0, 1e300, true, true};
 }  // namespace
@@ -32,10 +43,29 @@ Scene parse_scene(const SceneReader& reader) {
   s.description = meta.string_or("description", "");
   meta.finish();
 
+  if (auto e = root.optional_table("effects")) {
+    s.effects.fluid = e->boolean_or("fluid", true);
+    s.effects.free_surface = e->boolean_or("free_surface", false);
+    s.effects.rheology = e->choice_or("rheology", "newtonian", {"newtonian", "bingham", "power_law", "herschel_bulkley"});
+    s.effects.turbulence = e->choice_or("turbulence", "none", {"none", "smagorinsky"});
+    s.effects.particles = e->boolean_or("particles", false);
+    s.effects.rolling_friction = e->boolean_or("rolling_friction", false);
+    s.effects.breakage = e->boolean_or("breakage", false);
+    s.effects.fines = e->choice_or("fines", "off", {"off", "seed", "transport"});
+    if (s.effects.rolling_friction && !s.effects.particles) e->fail("rolling_friction", "needs particles = true");
+    if (s.effects.breakage && !s.effects.particles) e->fail("breakage", "needs particles = true");
+    if (s.effects.fines != "off" && !(s.effects.breakage && s.effects.fluid))
+      e->fail("fines", "value \"" + s.effects.fines + "\" needs breakage = true and fluid = true");
+    if (s.effects.free_surface && !s.effects.fluid) e->fail("free_surface", "needs fluid = true");
+    if (!s.effects.fluid && !s.effects.particles) e->fail("fluid", "a scene with neither fluid nor particles simulates nothing");
+    e->finish();
+  }
+
   const Table dom = root.table("domain");
   s.domain.size = dom.vec3("size", positive, "m");
-  s.domain.dx = dom.number("dx", positive, "m");
-  for (int d = 0; d < 3; ++d) {
+  // dx is the lattice spacing: required with the fluid; DEM-only scenes may omit it.
+  s.domain.dx = s.effects.fluid ? dom.number("dx", positive, "m") : dom.number_or("dx", s.domain.size[2], positive, "m");
+  for (int d = 0; d < 3 && s.effects.fluid; ++d) {
     const double n = s.domain.size[d] / s.domain.dx;
     if (n < 1.0 - 1e-9)
       dom.fail("size", "extent " + std::to_string(s.domain.size[d]) + " m is smaller than dx; accepted: at least one cell");
@@ -67,24 +97,6 @@ Scene parse_scene(const SceneReader& reader) {
   }
   dom.finish();
 
-  if (auto e = root.optional_table("effects")) {
-    s.effects.fluid = e->boolean_or("fluid", true);
-    s.effects.free_surface = e->boolean_or("free_surface", false);
-    s.effects.rheology = e->choice_or("rheology", "newtonian", {"newtonian", "bingham", "power_law", "herschel_bulkley"});
-    s.effects.turbulence = e->choice_or("turbulence", "none", {"none", "smagorinsky"});
-    s.effects.particles = e->boolean_or("particles", false);
-    s.effects.rolling_friction = e->boolean_or("rolling_friction", false);
-    s.effects.breakage = e->boolean_or("breakage", false);
-    s.effects.fines = e->choice_or("fines", "off", {"off", "seed", "transport"});
-    if (s.effects.rolling_friction && !s.effects.particles) e->fail("rolling_friction", "needs particles = true");
-    if (s.effects.breakage && !s.effects.particles) e->fail("breakage", "needs particles = true");
-    if (s.effects.fines != "off" && !(s.effects.breakage && s.effects.fluid))
-      e->fail("fines", "value \"" + s.effects.fines + "\" needs breakage = true and fluid = true");
-    if (s.effects.free_surface && !s.effects.fluid) e->fail("free_surface", "needs fluid = true");
-    if (!s.effects.fluid && !s.effects.particles) e->fail("fluid", "a scene with neither fluid nor particles simulates nothing");
-    e->finish();
-  }
-
   if (s.effects.fluid) {
     const Table fl = root.table("fluid");
     s.fluid.density = fl.number_or("density", 1000.0, {1e-3, 1e5, false, true}, "kg/m^3");
@@ -94,6 +106,51 @@ Scene parse_scene(const SceneReader& reader) {
     fl.finish();
   } else if (root.has("fluid")) {
     root.fail("fluid", "given, but effects.fluid = false; remove the table or enable the fluid");
+  }
+
+  if (auto ch = root.optional_table("channel")) {
+    s.channel.enabled = true;
+    s.channel.release_length = ch->number_or("release_length", 0.5, positive, "m");
+    s.channel.release_height = ch->number_or("release_height", 0.3, positive, "m");
+    s.channel.gate = ch->boolean_or("gate", true);
+    s.channel.barrier_x = ch->number_or("barrier_x", 2.0, positive, "m");
+    if (s.channel.barrier_x <= s.channel.release_length)
+      ch->fail("barrier_x", "value " + std::to_string(s.channel.barrier_x) + " m must lie downstream of the release box (> " +
+                                std::to_string(s.channel.release_length) + " m)");
+    if (s.channel.barrier_x >= s.domain.size[0])
+      ch->fail("barrier_x", "value " + std::to_string(s.channel.barrier_x) + " m must lie inside the domain (< " +
+                                std::to_string(s.domain.size[0]) + " m)");
+    if (s.channel.release_height >= s.domain.size[2]) ch->fail("release_height", "must be below the domain height");
+    ch->finish();
+  }
+
+  if (s.effects.particles) {
+    const Table pt = root.table("particles");
+    const std::string mat = pt.string_or("materials", "data/materials/table1.toml");
+    s.particles.materials_file = resolve_path(mat, s.file);
+    s.particles.packing = pt.choice_or("packing", "lattice", {"lattice", "table2"});
+    if (s.particles.packing == "table2") {
+      s.particles.table2_case = int(pt.integer("case", 1, 8));
+    } else {
+      s.particles.n_unbreakable = int(pt.integer_or("n_unbreakable", 0, 0, 2000000));
+      s.particles.n_breakable = int(pt.integer_or("n_breakable", 0, 0, 2000000));
+      if (s.particles.n_unbreakable + s.particles.n_breakable == 0)
+        pt.fail("n_unbreakable", "with packing = \"lattice\" give n_unbreakable and/or n_breakable (> 0 in total)");
+    }
+    s.particles.seed = std::uint64_t(pt.integer_or("seed", 1, 0, 1L << 62));
+    s.particles.young_scale = pt.number_or("young_scale", 1.0, {1e-8, 1.0}, "");
+    s.particles.dt = pt.number_or("dt", 0.0, non_negative, "s");
+    s.particles.expected_impact_speed = pt.number_or("expected_impact_speed", 3.0, positive, "m/s");
+    if (s.effects.rolling_friction) s.particles.rolling = pt.choice_or("rolling", "epsd2", {"epsd2", "cdt"});
+    if (s.effects.breakage) {
+      s.particles.crushing_strength = pt.number("crushing_strength", positive, "Pa");
+      s.particles.weibull_modulus = pt.number_or("weibull_modulus", 0.0, non_negative, "");
+    }
+    s.particles.frame_interval = pt.number_or("frame_interval", 0.0, non_negative, "s");
+    pt.finish();
+    if (!s.channel.enabled) root.fail("channel", "particles need the [channel] geometry (release box, gate, barrier)");
+  } else if (root.has("particles")) {
+    root.fail("particles", "given, but effects.particles = false; remove the table or enable the particles");
   }
 
   const Table tm = root.table("time");

@@ -3,6 +3,7 @@
 // documented in docs/scene_schema.md). Loading never touches the output directory: a scene that
 // fails to load leaves nothing behind.
 #include <array>
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -59,6 +60,32 @@ struct Collision {
   std::string precision = "double";    // double | float
 };
 
+// The slope-impact channel of the seed's Fig. 2 in the channel frame (DESIGN section 4): bed z = 0,
+// side walls y = 0 and y = domain width, back wall x = 0, the release box [0, release_length] held by
+// a gate at x = release_length that opens at t = 0, and the barrier, a plane x = barrier_x normal to
+// the bed. Used by the DEM walls (and the fluid walls when both run).
+struct Channel {
+  bool enabled = false;
+  double release_length = 0.5, release_height = 0.3;  // m, box of solids
+  bool gate = true;
+  double barrier_x = 2.0;                               // m from the back wall
+};
+
+struct ParticleSet {
+  std::string materials_file;          // resolved path (data/materials/table1.toml by default)
+  std::string packing = "lattice";     // table2 (exact Table 2 counts, settled) | lattice (jittered, no settling)
+  int table2_case = 1;                 // 1..8 with packing = table2
+  int n_unbreakable = 0, n_breakable = 0;  // with packing = lattice
+  std::uint64_t seed = 1;
+  double young_scale = 1.0;            // multiplies Young's moduli (accuracy for time, dem/README.md)
+  double dt = 0.0;                     // s; 0: 0.8 x the stable limit
+  double expected_impact_speed = 3.0;  // m/s, for the Hertz-time check
+  std::string rolling = "epsd2";       // epsd2 | cdt, with effects.rolling_friction
+  double crushing_strength = 0.0;      // Pa, with effects.breakage: F_c = sigma_c d^2
+  double weibull_modulus = 0.0;        // 0: every particle has sigma_c
+  double frame_interval = 0.0;         // s between particle frames; 0: 10 per run
+};
+
 struct Output {
   double interval = 0;                 // s between records; 0: 100 records per run
   bool profile = true;                 // write the final velocity profile along z
@@ -71,6 +98,8 @@ struct Scene {
   Time time;
   Collision collision;
   Effects effects;
+  Channel channel;
+  ParticleSet particles;
   Output output;
   std::array<int, 3> cells() const;    // lattice cells along x, y, z
 };

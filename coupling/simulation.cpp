@@ -3,6 +3,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "coupling/dem_setup.hpp"
 #include "lbm/fluid_solver.hpp"
 
 namespace coupling {
@@ -106,12 +107,22 @@ struct Simulation::FluidRunT final : Simulation::FluidRun {
 
 Simulation::Simulation(const scene::Scene& s) : scene_(s) {
   const auto& e = s.effects;
-  if (!e.fluid) unavailable(s, "effects.fluid", "fluid = false (DEM-only scenes)");
   if (e.free_surface) unavailable(s, "effects.free_surface", "free_surface = true");
   if (e.rheology != "newtonian") unavailable(s, "effects.rheology", "rheology = \"" + e.rheology + "\"");
   if (e.turbulence != "none") unavailable(s, "effects.turbulence", "turbulence = \"" + e.turbulence + "\"");
-  if (e.particles) unavailable(s, "effects.particles", "particles = true");
+  if (e.fluid && e.particles) unavailable(s, "effects.particles", "particles = true together with the fluid (PSM coupling)");
 
+  if (e.particles) {
+    auto d = build_dem(s);
+    dem_ = std::move(d.system);
+    dem_dt_ = d.dt;
+    packing_report_ = d.packing_report;
+    for (const auto& w : dem_->walls()) solid_wall_names_.push_back(w.name);
+  }
+  if (!e.fluid) {
+    total_steps_ = long(std::ceil(s.time.end / dem_dt_ - 1e-9));
+    return;
+  }
   scene::check_size(s, 16e9);
   const double nu = s.fluid.kinematic_viscosity();
   units_ = std::make_unique<lbm::UnitConverter>(
@@ -171,20 +182,64 @@ Simulation::Simulation(const scene::Scene& s) : scene_(s) {
 
 Simulation::~Simulation() = default;
 
-long Simulation::steps_done() const { return fluid_->steps(); }
-double Simulation::time() const { return units_->steps_to_time(double(steps_done())); }
-std::size_t Simulation::cells() const { return fluid_->cells(); }
-std::size_t Simulation::memory_bytes() const { return fluid_->memory(); }
-void Simulation::step() { fluid_->step(); }
+long Simulation::steps_done() const { return fluid_ ? fluid_->steps() : dem_steps_; }
+double Simulation::time() const { return fluid_ ? units_->steps_to_time(double(steps_done())) : dem_->time(); }
+std::size_t Simulation::cells() const { return fluid_ ? fluid_->cells() : dem_->particles().size(); }
+std::size_t Simulation::memory_bytes() const { return fluid_ ? fluid_->memory() : 0; }
+
+void Simulation::step() {
+  if (fluid_) {
+    fluid_->step();
+  } else {
+    dem_->step(dem_dt_);
+    ++dem_steps_;
+  }
+}
 
 Record Simulation::record() const {
   Record r;
   r.time = time();
-  fluid_->fill(r, *units_, int(wall_names_.size()));
-  r.mass_error = (fluid_->mass() - mass0_) / mass0_;
+  if (fluid_) {
+    fluid_->fill(r, *units_, int(wall_names_.size()));
+    r.mass_error = (fluid_->mass() - mass0_) / mass0_;
+  }
+  if (dem_) {
+    const auto& P = dem_->particles();
+    for (const auto& w : dem_->walls()) r.solid_wall_forces.push_back({w.force.x, w.force.y, w.force.z});
+    r.kinetic_energy_solid = dem_->kinetic_energy();
+    r.particles = double(P.size());
+    r.broken_volume = dem_->broken_volume();
+    r.solid_volume = dem_->solid_volume();
+    double fx = 0;
+    std::size_t bad = P.size();
+    for (std::size_t i = 0; i < P.size(); ++i) {
+      if (!std::isfinite(P.x[i].x + P.x[i].y + P.x[i].z + P.v[i].x + P.v[i].y + P.v[i].z)) { bad = i; break; }
+      fx = std::max(fx, P.x[i].x);
+    }
+    if (bad < P.size()) {
+      std::ostringstream o;
+      o << "watchdog: t = " << r.time << " s: particle id " << P.id[bad] << " has a non-finite position or velocity. "
+        << "Likely cause: the DEM step is too large for the contact stiffness (lower particles.dt or particles.young_scale)";
+      throw WatchdogError(o.str());
+    }
+    r.front_x = fx;
+  }
   return r;
 }
 
-Profile Simulation::profile() const { return fluid_->profile(*units_); }
+Profile Simulation::profile() const { return fluid_ ? fluid_->profile(*units_) : Profile{}; }
+
+ParticleFrame Simulation::particle_frame() const {
+  ParticleFrame f;
+  if (!dem_) return f;
+  const auto& P = dem_->particles();
+  for (std::size_t i = 0; i < P.size(); ++i) {
+    f.x.push_back(P.x[i].x); f.y.push_back(P.x[i].y); f.z.push_back(P.x[i].z);
+    f.vx.push_back(P.v[i].x); f.vy.push_back(P.v[i].y); f.vz.push_back(P.v[i].z);
+    f.radius.push_back(P.radius[i]);
+    f.type.push_back(P.breakable[i] ? 1.0 : 0.0);
+  }
+  return f;
+}
 
 }  // namespace coupling

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "coupling/scene.hpp"
+#include "dem/dem_system.hpp"
 #include "lbm/units.hpp"
 
 namespace coupling {
@@ -30,6 +31,16 @@ struct Record {
   double max_speed = 0;                  // m/s
   double mass_error = 0;                 // relative to the initial fluid mass
   std::vector<std::array<double, 3>> wall_forces;  // N, fluid on each wall
+  // Particles (when enabled): solid load on each DEM wall, counts, front
+  std::vector<std::array<double, 3>> solid_wall_forces;  // N
+  double kinetic_energy_solid = 0;       // J
+  double particles = 0, broken = 0;
+  double broken_volume = 0, solid_volume = 0;  // m^3
+  double front_x = 0;                    // m, largest particle x (the granular front)
+};
+
+struct ParticleFrame {                   // one snapshot of the particles, SI
+  std::vector<double> x, y, z, radius, vx, vy, vz, type;  // type: 0 unbreakable, 1 breakable
 };
 
 struct Profile {
@@ -44,16 +55,22 @@ class Simulation {
   const scene::Scene& scene() const { return scene_; }
   const lbm::UnitConverter& units() const { return *units_; }
   const lbm::StabilityReport& stability() const { return stability_; }
-  const std::vector<std::string>& wall_names() const { return wall_names_; }
+  const std::vector<std::string>& wall_names() const { return wall_names_; }          // fluid walls
+  const std::vector<std::string>& solid_wall_names() const { return solid_wall_names_; }  // DEM walls
+  bool has_fluid() const { return bool(fluid_); }
+  bool has_particles() const { return bool(dem_); }
+  const std::string& packing_report() const { return packing_report_; }
+  double dem_dt() const { return dem_dt_; }
   long total_steps() const { return total_steps_; }
   long steps_done() const;
   double time() const;
-  std::size_t cells() const;            // fluid cells updated per step
+  std::size_t cells() const;            // fluid cells (or particles, DEM-only) updated per step
   std::size_t memory_bytes() const;
 
   void step();
   Record record() const;                 // also runs the watchdog (throws WatchdogError)
   Profile profile() const;
+  ParticleFrame particle_frame() const;
 
  private:
   struct FluidRun;
@@ -64,6 +81,11 @@ class Simulation {
   lbm::StabilityReport stability_;
   std::vector<std::string> wall_names_;
   std::unique_ptr<FluidRun> fluid_;
+  std::unique_ptr<dem::System> dem_;
+  std::vector<std::string> solid_wall_names_;
+  std::string packing_report_;
+  double dem_dt_ = 0;
+  long dem_steps_ = 0;
   long total_steps_ = 0;
   double mass0_ = 0;
 };

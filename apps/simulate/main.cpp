@@ -13,6 +13,7 @@
 #include "coupling/simulation.hpp"
 #include "io/output_dir.hpp"
 #include "io/time_series.hpp"
+#include "lbm/units.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"simulate: run a debris-flow engine scene (TOML) and write its outputs"};
@@ -34,10 +35,13 @@ int main(int argc, char** argv) {
     return 2;
   }
   const auto& sc = sim->scene();
-  const auto& uc = sim->units();
-  std::fprintf(stderr, "simulate: scene '%s' (%s)\n  %zu fluid cells, dx = %g m, dt = %g s, %ld steps, %.1f MB\n  %s\n",
-               sc.name.c_str(), scene_path.c_str(), sim->cells(), uc.dx(), uc.dt(), sim->total_steps(),
-               sim->memory_bytes() / 1e6, sim->stability().summary().c_str());
+  const lbm::UnitConverter uc = sim->has_fluid() ? sim->units() : lbm::UnitConverter(1.0, sim->dem_dt(), 1.0);
+  std::fprintf(stderr, "simulate: scene '%s' (%s), %ld steps\n", sc.name.c_str(), scene_path.c_str(), sim->total_steps());
+  if (sim->has_fluid())
+    std::fprintf(stderr, "  fluid: %zu cells, dx = %g m, dt = %g s, %.1f MB; %s\n", sim->cells(), uc.dx(), uc.dt(),
+                 sim->memory_bytes() / 1e6, sim->stability().summary().c_str());
+  if (sim->has_particles())
+    std::fprintf(stderr, "  particles: %s; DEM dt = %g s\n", sim->packing_report().c_str(), sim->dem_dt());
 
   std::vector<io::TimeSeriesWriter::Column> cols = {
       {"time", "s", "simulated time"},
@@ -48,27 +52,59 @@ int main(int argc, char** argv) {
       {"wall_time", "s", "wall-clock time since the start"}};
   for (const auto& w : sim->wall_names())
     for (const char* ax : {"x", "y", "z"}) cols.push_back({"force_" + w + "_" + ax, "N", "fluid force on wall " + w});
+  if (sim->has_particles()) {
+    cols.push_back({"kinetic_energy_solid", "J", "kinetic energy of the particles"});
+    cols.push_back({"particles", "1", "particles present"});
+    cols.push_back({"broken_volume", "m^3", "volume of broken particles"});
+    cols.push_back({"solid_volume", "m^3", "volume of the particles present"});
+    cols.push_back({"front_x", "m", "granular front: largest particle x"});
+    for (const auto& w : sim->solid_wall_names())
+      for (const char* ax : {"x", "y", "z"}) cols.push_back({"solid_force_" + w + "_" + ax, "N", "particle contact force on wall " + w});
+  }
   const std::string series_path = out + "/series.h5";
   int status = 0;
   try {
     io::TimeSeriesWriter series(series_path, cols, {{"scene", sc.name}, {"scene_file", scene_path}});
-    coupling::Progress progress(sc.time.end);
+    coupling::Progress progress(sc.time.end, sim->has_fluid() ? "MLUPS" : "M particle-steps/s");
     const long every = std::max(1L, long(std::llround(uc.time_to_steps(sc.output.interval))));
     auto write_record = [&] {
       const auto r = sim->record();
       std::vector<double> row = {r.time, r.kinetic_energy, r.mean_velocity_x, r.max_speed, r.mass_error, progress.elapsed()};
       for (const auto& f : r.wall_forces) row.insert(row.end(), f.begin(), f.end());
+      if (sim->has_particles()) {
+        row.insert(row.end(), {r.kinetic_energy_solid, r.particles, r.broken_volume, r.solid_volume, r.front_x});
+        for (const auto& f : r.solid_wall_forces) row.insert(row.end(), f.begin(), f.end());
+      }
       series.append(row);
       char extra[128];
-      std::snprintf(extra, sizeof extra, "u_max %.3g m/s | mass err %.1e", r.max_speed, r.mass_error);
+      if (sim->has_fluid())
+        std::snprintf(extra, sizeof extra, "u_max %.3g m/s | mass err %.1e", r.max_speed, r.mass_error);
+      else
+        std::snprintf(extra, sizeof extra, "%.0f particles | front %.3f m | KE %.3g J", r.particles, r.front_x,
+                      r.kinetic_energy_solid);
       progress.update(r.time, double(sim->cells()) * double(sim->steps_done()), extra,
                       sim->steps_done() == sim->total_steps());
     };
+    const double frame_dt = sc.particles.frame_interval > 0 ? sc.particles.frame_interval : sc.time.end / 10.0;
+    int frame_no = 0;
+    double next_frame = 0.0;
+    auto write_frame = [&] {
+      if (!sim->has_particles() || sim->time() + 1e-12 < next_frame) return;
+      const auto f = sim->particle_frame();
+      char name[64];
+      std::snprintf(name, sizeof name, "/particles_%04d.h5", frame_no++);
+      io::write_arrays_atomically(out + name, {{"x", "m", f.x}, {"y", "m", f.y}, {"z", "m", f.z}, {"radius", "m", f.radius},
+                                               {"vx", "m/s", f.vx}, {"vy", "m/s", f.vy}, {"vz", "m/s", f.vz}, {"type", "1", f.type}},
+                                  {{"time", std::to_string(sim->time())}, {"types", "0 unbreakable, 1 breakable"}});
+      next_frame += frame_dt;
+    };
     try {
       write_record();
+      write_frame();
       while (sim->steps_done() < sim->total_steps()) {
         sim->step();
         if (sim->steps_done() % every == 0 || sim->steps_done() == sim->total_steps()) write_record();
+        write_frame();
       }
     } catch (const coupling::WatchdogError& e) {
       progress.finish();
@@ -77,7 +113,7 @@ int main(int argc, char** argv) {
     }
     progress.finish();
     series.close();
-    if (status == 0 && sc.output.profile) {
+    if (status == 0 && sc.output.profile && sim->has_fluid()) {
       const auto p = sim->profile();
       io::write_arrays_atomically(out + "/profile.h5", {{"z", "m", p.z}, {"u_x", "m/s", p.u_x}},
                                   {{"scene", sc.name}, {"time", std::to_string(sim->time())}});

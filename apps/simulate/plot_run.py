@@ -14,8 +14,48 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 
 
+def attr(obj, key):
+    v = obj.attrs.get(key, "")
+    return v.decode() if isinstance(v, bytes) else str(v)
+
+
+def plot_particles(out, f):
+    """Granular runs: barrier load and front over time; side view of the last particle frame."""
+    t = f["time"][:]
+    fig, ax = plt.subplots(1, 2, figsize=(11, 3.8))
+    if "solid_force_barrier_x" in f:
+        ax[0].plot(t, f["solid_force_barrier_x"][:], label="solid (contacts)")
+        if "force_barrier_x" in f:
+            ax[0].plot(t, f["force_barrier_x"][:], label="fluid")
+        ax[0].set(xlabel="t [s]", ylabel="force on barrier, normal [N]")
+        ax[0].legend()
+    ax[1].plot(t, f["front_x"][:])
+    ax[1].set(xlabel="t [s]", ylabel="granular front x [m]")
+    fig.suptitle(attr(f, "scene"))
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "barrier_force.png"), dpi=120)
+    frames = sorted(p for p in os.listdir(out) if p.startswith("particles_") and p.endswith(".h5"))
+    if not frames:
+        return
+    with h5py.File(os.path.join(out, frames[-1]), "r") as g:
+        x, z, r, ty = g["x"][:], g["z"][:], g["radius"][:], g["type"][:]
+        tf = float(attr(g, "time"))
+    fig, ax = plt.subplots(figsize=(11, 3.2))
+    for k, (name, col) in enumerate((("unbreakable", "tab:gray"), ("breakable", "tab:orange"))):
+        m = ty == k
+        ax.scatter(x[m], z[m], s=(r[m] / r.max() * 3) ** 2, c=col, label=name, linewidths=0)
+    ax.set(xlabel="x along the bed [m]", ylabel="z normal to the bed [m]", aspect="equal", title=f"side view, t = {tf:.2f} s")
+    ax.legend(loc="upper right")
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "side_view.png"), dpi=120)
+
+
 def main(out):
     with h5py.File(os.path.join(out, "series.h5"), "r") as f:
+        if "front_x" in f:
+            plot_particles(out, f)
+        if "kinetic_energy" not in f or f["kinetic_energy"][:].max() == 0:
+            return
         t = f["time"][:]
         fig, ax = plt.subplots(1, 3, figsize=(13, 3.6))
         ax[0].plot(t, f["kinetic_energy"][:])
@@ -30,7 +70,7 @@ def main(out):
                 ax[2].plot(t, f[key][:], label=f"{name}, x")
         ax[2].set(xlabel="t [s]", ylabel="fluid force on wall [N]")
         ax[2].legend()
-        fig.suptitle(f.attrs.get("scene", ""))
+        fig.suptitle(attr(f, "scene"))
         fig.tight_layout()
         fig.savefig(os.path.join(out, "series.png"), dpi=120)
     prof = os.path.join(out, "profile.h5")

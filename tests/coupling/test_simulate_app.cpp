@@ -60,3 +60,40 @@ TEST(SimulateApp, RunsDemoAndRefusesToOverwrite) {
   EXPECT_EQ(run("--scene " + (dir / "short.toml").string() + " --out " + out.string() + " --no-plots --force"), 0);
   fs::remove_all(dir);
 }
+
+TEST(SimulateApp, DryGranularCollapseLoadsTheBarrierOnlyAfterArrival) {
+  const auto dir = tmpdir("granular");
+  fs::create_directories(dir);
+  std::ifstream in(fs::path(DEBRIS_SOURCE_DIR) / "data/scenes/granular_collapse.toml");
+  std::string text((std::istreambuf_iterator<char>(in)), {});
+  auto sub = [&](const std::string& a, const std::string& b) { text.replace(text.find(a), a.size(), b); };
+  sub("n_unbreakable = 3000", "n_unbreakable = 400");
+  sub("end = 2.0", "end = 2.5");
+  std::ofstream(dir / "mini.toml") << text;
+  const auto out = dir / "out";
+  ASSERT_EQ(run("--scene " + (dir / "mini.toml").string() + " --out " + out.string() + " --no-plots"), 0);
+  const auto h5 = (out / "series.h5").string();
+  const auto t = io::read_column(h5, "time"), front = io::read_column(h5, "front_x");
+  const auto fb = io::read_column(h5, "solid_force_barrier_x"), vol = io::read_column(h5, "solid_volume");
+  const double d = 0.02, xb = 2.0;
+  bool arrived = false;
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    if (front[i] + 0.5 * d < xb - 1e-6) {
+      EXPECT_EQ(fb[i], 0.0) << "barrier loaded before the front at t = " << t[i];
+    }
+    if (fb[i] > 0) arrived = true;
+    EXPECT_NEAR(vol[i], vol[0], 1e-12 * vol[0]);  // no breakage: solid volume constant
+  }
+  EXPECT_TRUE(arrived);
+  // At rest at the end, the walls carry the weight: sum of wall forces = m g (static balance).
+  const double m = 400 * 2500.0 * M_PI / 6.0 * d * d * d, g = 9.81, th = 35.0 * M_PI / 180.0;
+  double fx = 0, fz = 0;
+  for (const char* w : {"bed", "side_left", "side_right", "back", "end", "lid", "gate", "barrier"}) {
+    fx += io::read_column(h5, std::string("solid_force_") + w + "_x").back();
+    fz += io::read_column(h5, std::string("solid_force_") + w + "_z").back();
+  }
+  EXPECT_NEAR(fx / (m * g * std::sin(th)), 1.0, 0.03);
+  EXPECT_NEAR(fz / (-m * g * std::cos(th)), 1.0, 0.03);
+  EXPECT_TRUE(fs::exists(out / "particles_0000.h5"));
+  fs::remove_all(dir);
+}

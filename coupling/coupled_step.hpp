@@ -1,0 +1,91 @@
+#pragma once
+// One coupled LBM-DEM step (DESIGN section 3; issue 6), driven by the Simulation:
+//   coverage  particles -> per-cell solid moments (PSM)                         coupling/psm/
+//   fluid     FluidSolver::step(): plain kernel on uncovered spans, PSM kernel on covered ones
+//   forces    kernel outputs -> hydrodynamic force/torque per particle (SI) -> Particles::ext_force,
+//             ext_torque, held over the sub-steps
+//   dem       n_sub DEM steps of dt_fluid / n_sub (n_sub from the two time steps, or fixed)
+//   fines     breakage events -> fines volume -> rho_f, mu_f per cell (Eq. 1-3)  coupling/fines/
+//
+//   coupling::CoupledStep<double> cs(fluid, dem, units, params);   // attaches the coverage
+//   for (...) cs.step();                                          // or the stages one by one
+//   cs.times();                                                   // wall time per stage
+//
+// The fluid and the DEM time lines: before step() both are at t; after it both are at t + dt_fluid.
+// The force used over [t, t + dt_fluid] is the one the fluid step computed from the particle state
+// at t (explicit coupling; the fluid loses exactly what the particles gain over the step).
+#include <chrono>
+#include <cmath>
+#include <memory>
+#include <stdexcept>
+#include <vector>
+
+#include "coupling/fines/fines_model.hpp"
+#include "coupling/psm/psm_coupler.hpp"
+#include "dem/dem_system.hpp"
+#include "lbm/fluid_solver.hpp"
+#include "lbm/units.hpp"
+
+namespace coupling {
+
+struct CouplingParams {
+  psm::PsmParams psm{};
+  int dem_substeps = 0;      // > 0: fixed by the scene; 0: ceil(dt_fluid / dt_dem_max)
+  double dem_dt_max = 0.0;   // s; 0: the DEM's own limit (dem::System::time_step_limits().dt_max)
+  bool move_particles = true;  // false: forces are computed and stored, particles stay (tests)
+  fines::FinesParams fines{};
+};
+
+struct StageTimes {
+  double coverage = 0, fluid = 0, forces = 0, dem = 0, fines = 0;  // s, accumulated
+  long steps = 0;
+  double total() const { return coverage + fluid + forces + dem + fines; }
+};
+
+// Number of DEM sub-steps per fluid step: fixed (> 0) or the fewest that keep dt_dem <= dt_max.
+int dem_substeps(double dt_fluid, double dt_dem_max, int fixed);
+
+template <class T>
+class CoupledStep {
+ public:
+  CoupledStep(lbm::FluidSolver<T>& fluid, dem::System& dem, const lbm::UnitConverter& units, const CouplingParams& p);
+  ~CoupledStep() { fluid_.attach_coverage(nullptr); }
+  CoupledStep(const CoupledStep&) = delete;
+  CoupledStep& operator=(const CoupledStep&) = delete;
+
+  void step();
+  // the stages of step(), in order
+  void update_coverage();
+  void fluid_step();
+  void update_forces();
+  void advance_dem();
+  void update_fines();
+
+  int substeps() const { return n_sub_; }
+  double dem_dt() const { return units_.dt() / n_sub_; }
+  const StageTimes& times() const { return times_; }
+  psm::PsmCoupler& psm() { return psm_; }
+  const psm::PsmCoupler& psm() const { return psm_; }
+  fines::FinesModel& fines() { return fines_; }
+  // Hydrodynamic force/torque of the last step per particle slot (SI).
+  const std::vector<dem::Vec3>& hydro_force() const { return force_; }
+  const std::vector<dem::Vec3>& hydro_torque() const { return torque_; }
+
+ private:
+  void choose_substeps();
+  lbm::FluidSolver<T>& fluid_;
+  dem::System& dem_;
+  lbm::UnitConverter units_;
+  CouplingParams p_;
+  psm::PsmCoupler psm_;
+  fines::FinesModel fines_;
+  std::vector<dem::Vec3> force_, torque_;
+  int n_sub_ = 1;
+  std::size_t n_particles_checked_ = std::size_t(-1);
+  StageTimes times_;
+};
+
+extern template class CoupledStep<float>;
+extern template class CoupledStep<double>;
+
+}  // namespace coupling

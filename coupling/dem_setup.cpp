@@ -1,0 +1,136 @@
+#include "coupling/dem_setup.hpp"
+
+#include <cmath>
+#include <random>
+#include <sstream>
+
+#include "coupling/simulation.hpp"
+#include "dem/packing.hpp"
+
+namespace coupling {
+
+namespace {
+
+int material_index(const std::vector<dem::Material>& m, const std::string& name, const scene::Scene& s) {
+  for (std::size_t i = 0; i < m.size(); ++i)
+    if (m[i].name == name) return int(i);
+  throw SimulationError(s.particles.materials_file + ": no material named '" + name +
+                        "' (needed: unbreakable, breakable, wall; see data/materials/table1.toml)");
+}
+
+// Jittered simple-cubic fill of the release box, coarse spheres first, no overlap: a fast start
+// for demos and tests (packing = "lattice"); the column may rise above the box height.
+std::vector<dem::ParticleInit> lattice_fill(const scene::Scene& s, int mu, int mb, double du, double db) {
+  std::vector<dem::ParticleInit> out;
+  std::mt19937_64 rng(s.particles.seed);
+  std::uniform_real_distribution<double> jit(-0.05, 0.05);
+  const double W = s.domain.size[1], L = s.channel.release_length;
+  double z0 = 0.0;
+  auto fill = [&](int n, double d, int mat, bool br) {
+    const double pitch = 1.02 * d;
+    const int nx = std::max(1, int(std::floor(L / pitch))), ny = std::max(1, int(std::floor(W / pitch)));
+    int k = 0;
+    for (int layer = 0; k < n; ++layer)
+      for (int j = 0; j < ny && k < n; ++j)
+        for (int i = 0; i < nx && k < n; ++i, ++k) {
+          dem::ParticleInit p;
+          p.position = {(i + 0.5) * pitch + jit(rng) * d * 0.1, (j + 0.5) * pitch + jit(rng) * d * 0.1,
+                        z0 + (layer + 0.5) * pitch};
+          p.radius = 0.5 * d;
+          p.material = mat;
+          p.breakable = br;
+          out.push_back(p);
+        }
+    const int layers = (n + nx * ny - 1) / (nx * ny);
+    z0 += layers * pitch;
+  };
+  fill(s.particles.n_unbreakable, du, mu, false);
+  fill(s.particles.n_breakable, db, mb, true);
+  return out;
+}
+
+}  // namespace
+
+DemSetup build_dem(const scene::Scene& s) {
+  DemSetup out;
+  std::vector<dem::Material> mats;
+  try {
+    mats = dem::load_materials(s.particles.materials_file);
+  } catch (const std::exception& e) {
+    throw SimulationError(s.file + ": key 'particles.materials': " + e.what());
+  }
+  const int mu = material_index(mats, "unbreakable", s), mb = material_index(mats, "breakable", s),
+            mw = material_index(mats, "wall", s);
+  const double L = s.domain.size[0], W = s.domain.size[1], H = s.domain.size[2];
+  std::vector<dem::Wall> walls;
+  walls.push_back(dem::make_plane("bed", {0, 0, 0}, {0, 0, 1}, mw));
+  walls.push_back(dem::make_plane("side_left", {0, 0, 0}, {0, 1, 0}, mw));
+  walls.push_back(dem::make_plane("side_right", {0, W, 0}, {0, -1, 0}, mw));
+  walls.push_back(dem::make_plane("back", {0, 0, 0}, {1, 0, 0}, mw));
+  walls.push_back(dem::make_plane("end", {L, 0, 0}, {-1, 0, 0}, mw));
+  walls.push_back(dem::make_plane("lid", {0, 0, H}, {0, 0, -1}, mw));
+  if (s.channel.gate) {
+    dem::Wall g = dem::make_plane("gate", {s.channel.release_length, 0, 0}, {-1, 0, 0}, mw);
+    g.active_until = 0.0;  // opens at t = 0
+    walls.push_back(g);
+  }
+  out.barrier_wall = int(walls.size());
+  walls.push_back(dem::make_plane("barrier", {s.channel.barrier_x, 0, 0}, {-1, 0, 0}, mw));
+
+  dem::Parameters prm;
+  const auto g = s.domain.gravity_vector();
+  prm.gravity = {g[0], g[1], g[2]};
+  prm.young_scale = s.particles.young_scale;
+  prm.time_step.expected_impact_speed = s.particles.expected_impact_speed;
+  if (s.effects.rolling_friction)
+    prm.rolling = s.particles.rolling == "cdt" ? dem::RollingModel::cdt : dem::RollingModel::epsd2;
+  if (s.effects.breakage) {
+    prm.breakage.criterion = dem::BreakageCriterion::max_normal_force;
+    prm.breakage.crushing_strength = s.particles.crushing_strength;
+    prm.breakage.weibull_modulus = s.particles.weibull_modulus;
+    prm.breakage.seed = s.particles.seed;
+    prm.breakage.force_scale = std::pow(s.particles.young_scale, -0.4);  // dem/README.md: impact peaks ~ s^(2/5)
+  }
+  const double du = mats[mu].diameter, db = mats[mb].diameter;
+  std::vector<dem::ParticleInit> ps;
+  std::ostringstream rep;
+  if (s.particles.packing == "table2") {
+    const auto& c = dem::table2_case(s.particles.table2_case);
+    dem::PackingSpec spec;
+    spec.box_size = {s.channel.release_length, W, s.channel.release_height};
+    spec.n_unbreakable = c.n_unbreakable;
+    spec.n_breakable = c.n_breakable;
+    spec.d_unbreakable = du;
+    spec.d_breakable = db;
+    spec.material_unbreakable = mu;
+    spec.material_breakable = mb;
+    spec.seed = s.particles.seed;
+    const double th = s.domain.slope_deg * M_PI / 180.0;
+    spec.gravity_direction = {std::sin(th), 0.0, -std::cos(th)};
+    const auto r = dem::pack_release_box(mats, spec);
+    ps = r.particles;
+    rep << "Table 2 case " << c.id << ": " << c.n_unbreakable << " unbreakable + " << c.n_breakable
+        << " breakable, packing fraction " << r.fraction_bulk << " (bulk), bed height " << r.bed_height << " m, settled "
+        << r.settle_time << " s" << (r.converged ? "" : " (NOT converged)");
+  } else {
+    ps = lattice_fill(s, mu, mb, du, db);
+    rep << "lattice fill: " << s.particles.n_unbreakable << " unbreakable + " << s.particles.n_breakable << " breakable";
+  }
+  for (const auto& p : ps)
+    if (p.position.z + p.radius > H)
+      throw SimulationError(s.file + ": key 'domain.size': the packed particles reach z = " + std::to_string(p.position.z + p.radius) +
+                            " m, above the domain height " + std::to_string(H) + " m; make the domain taller");
+  out.system = std::make_unique<dem::System>(mats, walls, prm);
+  for (const auto& p : ps) out.system->add_particle(p);
+  const auto lim = out.system->time_step_limits();
+  out.dt = s.particles.dt > 0 ? s.particles.dt : 0.8 * lim.dt_max;
+  if (out.dt > lim.dt_max)
+    throw SimulationError(s.file + ": key 'particles.dt': " + std::to_string(out.dt) + " s exceeds the stable DEM step " +
+                          std::to_string(lim.dt_max) + " s (Rayleigh time " + std::to_string(lim.rayleigh_time) + " s, " +
+                          lim.rayleigh_what + "; Hertz time " + std::to_string(lim.hertz_time) + " s, " + lim.hertz_what +
+                          "); lower particles.dt, or lower particles.young_scale (softer contacts allow larger steps)");
+  out.packing_report = rep.str();
+  return out;
+}
+
+}  // namespace coupling

@@ -1,0 +1,112 @@
+#pragma once
+// Fines exchange (DESIGN 7.2; seed paper Eq. 1-3; issue 6). When a breakable particle breaks, its
+// volume V_j becomes fines in the fluid. Per fluid cell k, with V_fluid,k = (1 - E_k) dx^3 the
+// volume of its (original) fluid and E_k the PSM solid fraction of the cell:
+//   v_k   = V_fines,k / (V_fines,k + V_fluid,k)                              (Eq. 1)
+//   rho_f = rho_s v + rho_ff (1 - v)                                         (Eq. 2)
+//   mu_f  = mu_ff (1 + 2.5 v + 10.05 v^2 + 0.00273 exp(16.6 v))              (Eq. 3)
+// and the fluid core gets, per cell, the density rho_f/rho_ref and the viscosity multiplier
+// M = mu_f/mu_ff (FluidSolver::set_fluid_density / set_viscosity_multiplier; the rheology provider
+// then relaxes with nu = M mu(gamma_dot)/rho_f, so for Herschel-Bulkley M scales yield stress and
+// consistency alike, as the paper's "effective viscosity" does).
+// Modes (docs/fines.md):
+//   off        nothing is allocated, nothing runs;
+//   seed       the paper's Fig. 1: every step the total fines volume V_total is spread over the
+//              fluid cells "with particles inside" (cells of the coarse blocks of `seed_block`^3
+//              lattice cells that hold a particle-covered cell) at one common fraction
+//              v = V_total/(V_total + sum_k V_fluid,k); V_fines,k = v/(1 - v) V_fluid,k; all other
+//              cells are original fluid;
+//   transport  fines are a conserved volume carried by the fluid's own net mass flux over every link,
+//              phi_i(x) = f_i(x) - f_ibar(x + c_i) (the mass the next streaming moves from x to
+//              x + c_i), upwind: dV = phi C_upwind with C = V_fines/rho per unit lattice mass; a
+//              broken particle's volume is deposited on the fluid cells its sphere overlaps.
+// Fines volume is conserved to round-off in every mode: fines() + the volume of unbroken
+// breakable particles is constant (tests/psm).
+#include <array>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "dem/vec3.hpp"
+#include "lbm/geometry.hpp"
+#include "lbm/psm/solid_coverage.hpp"
+#include "lbm/units.hpp"
+
+namespace coupling::fines {
+
+enum class Mode { off, seed, transport };
+
+struct FinesParams {
+  Mode mode = Mode::off;
+  double rho_ff = 1000.0;   // density of the original fluid [kg/m^3]
+  double rho_s = 2000.0;    // density of the fines' solid [kg/m^3] (the breakable material's)
+  int seed_block = 4;       // seed: side of the coarse block ("fluid cell" of the paper), lattice cells
+  std::array<double, 3> origin{0, 0, 0};  // SI position of the lattice's lower corner (as the PSM)
+};
+
+// Eq. 2 and Eq. 3.
+inline double mixture_density(double v, double rho_s, double rho_ff) { return rho_s * v + rho_ff * (1.0 - v); }
+inline double viscosity_ratio(double v) { return 1.0 + 2.5 * v + 10.05 * v * v + 0.00273 * std::exp(16.6 * v); }
+
+struct FinesStats {
+  double in_cells = 0;      // m^3 of fines placed in cells
+  double pending = 0;       // m^3 broken but with no cell to go to (seed with no particle-laden cell)
+  double mean_v = 0;        // mean v over cells holding fines
+  double max_v = 0;
+  std::size_t cells = 0;    // cells holding fines
+};
+
+class FinesModel {
+ public:
+  FinesModel(const lbm::Geometry& geometry, const std::vector<lbm::Span>& fluid_spans, const lbm::UnitConverter& units,
+             const FinesParams& params);
+
+  Mode mode() const { return p_.mode; }
+  const FinesParams& params() const { return p_; }
+
+  // A broken particle: volume V [m^3] at position x [m].
+  void add_broken(double volume, const dem::Vec3& x);
+
+  // One fines step, after the fluid step and the DEM sub-steps. `cov` is the PSM coverage of the
+  // step (its E gives V_fluid,k), `slot_of(cell)` its slot or -1. `population(i, cell)` reads the
+  // post-collision populations (transport). Then pushes rho_f and M to the fluid through
+  // set_density(cell, rho_f/rho_ref) and set_multiplier(cell, M).
+  template <class Fluid>
+  void update(const lbm::psm::SolidCoverage& cov, Fluid& fluid);
+
+  // Totals (m^3): fines in cells + pending = total broken volume, to round-off.
+  double fines_volume() const;
+  double broken_volume() const { return broken_; }
+  double fines_in_cell(std::size_t cell) const { return vf_.empty() ? 0.0 : vf_[cell] * cell_volume_; }
+  double fraction(std::size_t cell) const;  // v of the cell (Eq. 1)
+  FinesStats stats() const;
+
+ private:
+  template <class Fluid>
+  void push(Fluid& fluid, std::size_t cell, double v);
+  template <class Fluid>
+  void transport(Fluid& fluid);
+  void deposit_pending();
+
+  const lbm::Geometry& geo_;
+  lbm::Grid grid_;
+  std::vector<lbm::Span> spans_;
+  lbm::UnitConverter units_;
+  FinesParams p_;
+  double cell_volume_;                 // dx^3
+  std::vector<double> vf_;             // fines volume per cell, in cell volumes
+  std::vector<double> efrac_;          // solid fraction E of the last coverage, per cell
+  std::vector<double> vnew_, scale_;   // transport scratch
+  std::vector<std::size_t> seeded_, seeded_now_;   // seed: cells of the last / current region
+  std::vector<std::size_t> covered_prev_;           // cells of the last coverage (efrac_ reset)
+  std::vector<std::uint8_t> block_on_;
+  std::size_t nbx_ = 0, nby_ = 0, nbz_ = 0;
+  std::vector<std::pair<double, dem::Vec3>> pending_events_;
+  double pending_ = 0;                 // seed: total broken volume, m^3, all re-spread each step
+  double broken_ = 0;
+};
+
+}  // namespace coupling::fines
+
+#include "coupling/fines/fines_model_impl.hpp"

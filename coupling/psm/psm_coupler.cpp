@@ -1,0 +1,188 @@
+#include "coupling/psm/psm_coupler.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "coupling/psm/overlap.hpp"
+
+namespace coupling::psm {
+
+PsmCoupler::PsmCoupler(const lbm::Geometry& geometry, const std::vector<lbm::Span>& fluid_spans,
+                       const lbm::UnitConverter& units, const PsmParams& params)
+    : geo_(geometry), grid_(geometry.grid()), periodic_(geometry.periodic()), spans_(fluid_spans), units_(units),
+      prm_(params) {
+  if (prm_.subcells < 1 || prm_.subcells > 16) throw std::invalid_argument("PsmCoupler: subcells must be in [1, 16]");
+  slot_of_cell_.assign(grid_.cells(), -1);
+  row_touched_.assign(grid_.sy * grid_.sz, 0);
+  local_.resize(omp_get_max_threads());
+  cov_.uncovered = spans_;
+}
+
+std::array<double, 3> PsmCoupler::to_lattice(const dem::Vec3& x) const {
+  // cell (i) has its centre at origin + (i - 1/2) dx, so the lattice coordinate of x is
+  // (x - origin)/dx + 1/2, and cell i spans [i - 1/2, i + 1/2).
+  return {units_.length_to_lattice(x.x - prm_.origin[0]) + 0.5, units_.length_to_lattice(x.y - prm_.origin[1]) + 0.5,
+          units_.length_to_lattice(x.z - prm_.origin[2]) + 0.5};
+}
+
+dem::Vec3 PsmCoupler::cell_centre(int x, int y, int z) const {
+  return {prm_.origin[0] + units_.length_to_si(x - 0.5), prm_.origin[1] + units_.length_to_si(y - 0.5),
+          prm_.origin[2] + units_.length_to_si(z - 0.5)};
+}
+
+void PsmCoupler::build(const dem::Particles& p) {
+  const std::size_t np = p.size();
+  const int n[3] = {grid_.nx, grid_.ny, grid_.nz};
+  const int sub = prm_.subcells;
+  const int nthreads = int(local_.size());
+
+  // 0. forget the last step's covered cells
+  for (std::size_t c : covered_cells_) {
+    slot_of_cell_[c] = -1;
+    const auto xyz = grid_.coords(c);
+    row_touched_[std::size_t(xyz[2]) * grid_.sy + std::size_t(xyz[1])] = 0;
+  }
+  covered_cells_.clear();
+
+  for (std::size_t i = 0; i < np; ++i)
+    for (int a = 0; a < 3; ++a)
+      if (periodic_[a] && 2.0 * units_.length_to_lattice(p.radius[i]) + 2.0 >= n[a])
+        throw std::invalid_argument("PsmCoupler: a particle is wider than the periodic box");
+  // 1. overlaps per particle; each thread takes a contiguous block of particles, so the
+  //    concatenated lists are in particle order (deterministic for any thread count)
+#pragma omp parallel num_threads(nthreads) if (np > 8)
+  {
+    const int t = omp_get_thread_num(), nt = omp_get_num_threads();
+    auto& L = local_[t];
+    L.clear();
+    const std::size_t i0 = np * std::size_t(t) / std::size_t(nt), i1 = np * std::size_t(t + 1) / std::size_t(nt);
+    for (std::size_t i = i0; i < i1; ++i) {
+      const auto cx = to_lattice(p.x[i]);
+      const double r = units_.length_to_lattice(p.radius[i]);
+      int lo[3], hi[3];
+      for (int a = 0; a < 3; ++a) {
+        lo[a] = int(std::floor(cx[a] - r - 0.5));
+        hi[a] = int(std::ceil(cx[a] + r + 0.5));
+        if (!periodic_[a]) { lo[a] = std::max(lo[a], 1); hi[a] = std::min(hi[a], n[a]); }
+      }
+      const dem::Vec3 v = p.v[i], w = p.omega[i];
+      for (int z = lo[2]; z <= hi[2]; ++z)
+        for (int y = lo[1]; y <= hi[1]; ++y)
+          for (int x = lo[0]; x <= hi[0]; ++x) {
+            const double d[3] = {x - cx[0], y - cx[1], z - cx[2]};
+            const double eps = sphere_cell_fraction(d[0], d[1], d[2], r, sub);
+            if (eps <= 0.0) continue;
+            int q[3] = {x, y, z};
+            for (int a = 0; a < 3; ++a)
+              if (periodic_[a]) q[a] = ((q[a] - 1) % n[a] + n[a]) % n[a] + 1;
+            const std::size_t cell = grid_.index(q[0], q[1], q[2]);
+            if (geo_.wall(cell) != lbm::Geometry::kFluid) continue;
+            Contribution c;
+            c.cell = cell;
+            c.particle = std::uint32_t(i);
+            c.slot = -1;
+            c.eps = eps;
+            const dem::Vec3 rr{units_.length_to_si(d[0]), units_.length_to_si(d[1]), units_.length_to_si(d[2])};
+            c.r[0] = rr.x; c.r[1] = rr.y; c.r[2] = rr.z;
+            const dem::Vec3 us = v + dem::cross(w, rr);
+            c.us[0] = units_.velocity_to_lattice(us.x);
+            c.us[1] = units_.velocity_to_lattice(us.y);
+            c.us[2] = units_.velocity_to_lattice(us.z);
+            L.push_back(c);
+          }
+    }
+  }
+  contrib_.clear();
+  pstart_.assign(np + 1, 0);
+  for (auto& L : local_) contrib_.insert(contrib_.end(), L.begin(), L.end());
+  for (const auto& c : contrib_) ++pstart_[c.particle + 1];
+  for (std::size_t i = 0; i < np; ++i) pstart_[i + 1] += pstart_[i];
+
+  // 2. mark covered cells and the rows that hold them
+  for (const auto& c : contrib_) {
+    if (slot_of_cell_[c.cell] == -1) {
+      slot_of_cell_[c.cell] = -2;
+      covered_cells_.push_back(c.cell);
+      const auto xyz = grid_.coords(c.cell);
+      row_touched_[std::size_t(xyz[2]) * grid_.sy + std::size_t(xyz[1])] = 1;
+    }
+  }
+
+  // 3. split the static spans: untouched rows are copied whole; touched rows are cut into runs
+  cov_.uncovered.clear();
+  cov_.covered.clear();
+  std::uint32_t slots = 0;
+  for (const auto& sp : spans_) {
+    const auto xyz = grid_.coords(sp.start);
+    if (!row_touched_[std::size_t(xyz[2]) * grid_.sy + std::size_t(xyz[1])]) {
+      cov_.uncovered.push_back(sp);
+      continue;
+    }
+    std::uint32_t k = 0;
+    while (k < sp.length) {
+      const bool cov = slot_of_cell_[sp.start + k] != -1;
+      std::uint32_t e = k + 1;
+      while (e < sp.length && (slot_of_cell_[sp.start + e] != -1) == cov) ++e;
+      if (cov) {
+        cov_.covered.push_back({sp.start + k, e - k, slots});
+        for (std::uint32_t j = k; j < e; ++j) slot_of_cell_[sp.start + j] = std::int32_t(slots++);
+      } else {
+        cov_.uncovered.push_back({sp.start + k, e - k});
+      }
+      k = e;
+    }
+  }
+  cov_.resize(slots);
+
+  // 4. group contributions by slot (counting sort), sum the moments, cap at 1 (Owen et al. 2011)
+  by_slot_start_.assign(std::size_t(slots) + 1, 0);
+  for (auto& c : contrib_) {
+    c.slot = slot_of_cell_[c.cell];
+    ++by_slot_start_[std::size_t(c.slot) + 1];
+  }
+  for (std::size_t s = 0; s < slots; ++s) by_slot_start_[s + 1] += by_slot_start_[s];
+  by_slot_.resize(contrib_.size());
+  {
+    cursor_.assign(by_slot_start_.begin(), by_slot_start_.end() - 1);
+    for (std::size_t k = 0; k < contrib_.size(); ++k) by_slot_[cursor_[std::size_t(contrib_[k].slot)]++] = std::uint32_t(k);
+  }
+  std::size_t capped = 0;
+  double vol = 0.0;
+#pragma omp parallel for schedule(static) reduction(+ : capped, vol) if (slots > 4096)
+  for (std::size_t s = 0; s < slots; ++s) {
+    double E = 0.0;
+    for (std::uint32_t k = by_slot_start_[s]; k < by_slot_start_[s + 1]; ++k) E += contrib_[by_slot_[k]].eps;
+    if (E > 1.0) {
+      const double f = 1.0 / E;
+      for (std::uint32_t k = by_slot_start_[s]; k < by_slot_start_[s + 1]; ++k) contrib_[by_slot_[k]].eps *= f;
+      ++capped;
+    }
+    double e = 0, eu[3] = {0, 0, 0}, euu[6] = {0, 0, 0, 0, 0, 0};
+    for (std::uint32_t k = by_slot_start_[s]; k < by_slot_start_[s + 1]; ++k) {
+      const Contribution& c = contrib_[by_slot_[k]];
+      e += c.eps;
+      for (int a = 0; a < 3; ++a) eu[a] += c.eps * c.us[a];
+      euu[0] += c.eps * c.us[0] * c.us[0];
+      euu[1] += c.eps * c.us[1] * c.us[1];
+      euu[2] += c.eps * c.us[2] * c.us[2];
+      euu[3] += c.eps * c.us[0] * c.us[1];
+      euu[4] += c.eps * c.us[0] * c.us[2];
+      euu[5] += c.eps * c.us[1] * c.us[2];
+    }
+    cov_.E[s] = std::min(e, 1.0);
+    for (int a = 0; a < 3; ++a) cov_.EU[a][s] = eu[a];
+    for (int a = 0; a < 6; ++a) cov_.EUU[a][s] = euu[a];
+    cov_.q[s] = 0.0;
+    for (int a = 0; a < 3; ++a) cov_.m[a][s] = 0.0;
+    vol += cov_.E[s];
+  }
+  stats_.covered_cells = slots;
+  stats_.contributions = contrib_.size();
+  stats_.capped_cells = capped;
+  stats_.solid_volume = vol;
+}
+
+}  // namespace coupling::psm

@@ -1,0 +1,131 @@
+#pragma once
+// coupling/ side of the partially saturated cells (DESIGN 7.1, issue 6): particles -> per-cell
+// solid moments (lbm::psm::SolidCoverage), and the kernel's per-cell outputs -> hydrodynamic force
+// and torque per particle.
+//
+//   PsmCoupler c(fluid.geometry(), fluid.fluid_spans(), units, {.subcells = 5});
+//   fluid.attach_coverage(&c.coverage());
+//   each fluid step:  c.build(dem.particles());  fluid.step();  c.forces(dem.particles(), fluid);
+//                     -> dem.particles().ext_force / ext_torque (SI), held over the DEM sub-steps.
+//
+// Frame: the SI position of lattice cell (x, y, z) (1-based interior indices) is its centre
+//   origin + ((x - 1/2) dx, (y - 1/2) dx, (z - 1/2) dx)
+// (the lattice's lower corner sits at `origin`). Periodic axes wrap cells; the lever arm of the
+// torque uses the unwrapped position. Solid velocity at a cell centre u_s = v_p + omega_p x (x - x_p).
+//
+// Force on particle s (kinematic formulation, DESIGN 5.6): in lattice units
+//   F_s = sum_cells rho_f(cell) B_s rho (u - u_s) = sum_cells rho_f eps_s (m - q u_s)
+// (q, m from the PSM kernel; rho_f = rho_f/rho_ref of the cell, 1 without per-cell density), then
+// SI through lbm::UnitConverter::force_to_si; torque T_s = sum_cells (x - x_p) x F_s,cell.
+// Several particles in a cell: fractions summed, and scaled by 1/E when E = sum eps_s > 1
+// (Owen et al. 2011). Particles only cover fluid cells (wall cells are never partially saturated).
+//
+// Cost: one pass over the cells of each particle's bounding box (parallel over particles), one
+// pass over the static spans of rows that hold a covered cell (untouched rows are copied as one
+// span), and passes over the covered cells. No allocation after warm-up.
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "dem/particles.hpp"
+#include "lbm/geometry.hpp"
+#include "lbm/psm/solid_coverage.hpp"
+#include "lbm/units.hpp"
+
+namespace coupling::psm {
+
+struct PsmParams {
+  int subcells = 5;                        // sub-cells per axis in a boundary cell (n^3 samples)
+  std::array<double, 3> origin{0, 0, 0};   // SI position of the lattice's lower corner
+};
+
+// One (cell, particle) overlap.
+struct Contribution {
+  std::size_t cell;      // linear cell index
+  std::uint32_t particle;  // slot in dem::Particles at build time
+  std::int32_t slot;     // covered slot of the cell
+  double eps;            // fraction of the cell covered by this particle (after the cap)
+  double r[3];           // cell centre - particle centre, SI (unwrapped)
+  double us[3];          // solid velocity at the cell centre, lattice units
+};
+
+struct CoverageStats {
+  std::size_t covered_cells = 0, contributions = 0, capped_cells = 0;
+  double solid_volume = 0;  // sum of eps over cells, in cells (lattice volume)
+};
+
+class PsmCoupler {
+ public:
+  PsmCoupler(const lbm::Geometry& geometry, const std::vector<lbm::Span>& fluid_spans, const lbm::UnitConverter& units,
+             const PsmParams& params = {});
+
+  lbm::psm::SolidCoverage& coverage() { return cov_; }
+  const lbm::psm::SolidCoverage& coverage() const { return cov_; }
+  const std::vector<Contribution>& contributions() const { return contrib_; }
+  const CoverageStats& stats() const { return stats_; }
+  const PsmParams& params() const { return prm_; }
+
+  // Particles -> solid moments and the two work lists, for the coming fluid step.
+  void build(const dem::Particles& p);
+
+  // Kernel outputs of the last fluid step -> force and torque per particle, SI. `rho_f(cell)` gives
+  // rho_f/rho_ref (e.g. FluidSolver::fluid_density); both vectors are resized to p.size().
+  template <class DensityFn>
+  void forces(const dem::Particles& p, DensityFn&& rho_f, std::vector<dem::Vec3>& force,
+              std::vector<dem::Vec3>& torque) const;
+  // The same, uniform fluid density (rho_f = rho_ref).
+  void forces(const dem::Particles& p, std::vector<dem::Vec3>& force, std::vector<dem::Vec3>& torque) const {
+    forces(p, [](std::size_t) { return 1.0; }, force, torque);
+  }
+
+  // Lattice index of a position (SI), and SI centre of a cell (interior coordinates).
+  std::array<double, 3> to_lattice(const dem::Vec3& x) const;
+  dem::Vec3 cell_centre(int x, int y, int z) const;
+
+ private:
+  const lbm::Geometry& geo_;
+  lbm::Grid grid_;
+  std::array<bool, 3> periodic_;
+  std::vector<lbm::Span> spans_;  // static fluid spans
+  lbm::UnitConverter units_;
+  PsmParams prm_;
+  lbm::psm::SolidCoverage cov_;
+  std::vector<Contribution> contrib_;             // in particle order
+  std::vector<std::vector<Contribution>> local_;  // per thread
+  std::vector<std::size_t> pstart_;               // particle -> first contribution
+  std::vector<std::int32_t> slot_of_cell_;        // -1: not covered
+  std::vector<std::size_t> covered_cells_;        // cells covered in the last build (to reset)
+  std::vector<std::uint8_t> row_touched_;
+  std::vector<std::uint32_t> by_slot_start_, by_slot_, cursor_;  // contributions grouped by slot
+  CoverageStats stats_;
+};
+
+template <class DensityFn>
+void PsmCoupler::forces(const dem::Particles& p, DensityFn&& rho_f, std::vector<dem::Vec3>& force,
+                        std::vector<dem::Vec3>& torque) const {
+  const std::size_t np = p.size();
+  force.assign(np, dem::Vec3{});
+  torque.assign(np, dem::Vec3{});
+  if (pstart_.size() != np + 1) return;  // not built for this particle set
+  const double* q = cov_.q.data();
+  const double* m[3] = {cov_.m[0].data(), cov_.m[1].data(), cov_.m[2].data()};
+  const double fscale = units_.force_to_si(1.0);
+#pragma omp parallel for schedule(dynamic, 4) if (contrib_.size() > 20000)
+  for (std::size_t i = 0; i < np; ++i) {
+    dem::Vec3 F{}, Tq{};
+    for (std::size_t k = pstart_[i]; k < pstart_[i + 1]; ++k) {
+      const Contribution& c = contrib_[k];
+      const std::size_t sl = std::size_t(c.slot);
+      const double w = c.eps * rho_f(c.cell) * fscale;
+      const dem::Vec3 f{w * (m[0][sl] - q[sl] * c.us[0]), w * (m[1][sl] - q[sl] * c.us[1]),
+                        w * (m[2][sl] - q[sl] * c.us[2])};
+      F += f;
+      Tq += dem::cross(dem::Vec3{c.r[0], c.r[1], c.r[2]}, f);
+    }
+    force[i] = F;
+    torque[i] = Tq;
+  }
+}
+
+}  // namespace coupling::psm
