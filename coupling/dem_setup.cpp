@@ -26,11 +26,11 @@ std::vector<dem::ParticleInit> lattice_fill(const scene::Scene& s, int mu, int m
   std::uniform_real_distribution<double> jit(-0.05, 0.05);
   const double W = s.domain.size[1], L = s.channel.release_length;
   double z0 = 0.0;
-  auto fill = [&](int n, double d, int mat, bool br) {
+  auto fill = [&](long n, double d, int mat, bool br) {
     const double pitch = 1.02 * d;
     const int nx = std::max(1, int(std::floor(L / pitch))), ny = std::max(1, int(std::floor(W / pitch)));
-    int k = 0;
-    for (int layer = 0; k < n; ++layer)
+    long k = 0;
+    for (long layer = 0; k < n; ++layer)
       for (int j = 0; j < ny && k < n; ++j)
         for (int i = 0; i < nx && k < n; ++i, ++k) {
           dem::ParticleInit p;
@@ -41,7 +41,7 @@ std::vector<dem::ParticleInit> lattice_fill(const scene::Scene& s, int mu, int m
           p.breakable = br;
           out.push_back(p);
         }
-    const int layers = (n + nx * ny - 1) / (nx * ny);
+    const long layers = (n + long(nx) * ny - 1) / (long(nx) * ny);
     z0 += layers * pitch;
   };
   fill(s.particles.n_unbreakable, du, mu, false);

@@ -132,8 +132,8 @@ Scene parse_scene(const SceneReader& reader) {
     if (s.particles.packing == "table2") {
       s.particles.table2_case = int(pt.integer("case", 1, 8));
     } else {
-      s.particles.n_unbreakable = int(pt.integer_or("n_unbreakable", 0, 0, 2000000));
-      s.particles.n_breakable = int(pt.integer_or("n_breakable", 0, 0, 2000000));
+      s.particles.n_unbreakable = pt.integer_or("n_unbreakable", 0, 0, 1L << 40);
+      s.particles.n_breakable = pt.integer_or("n_breakable", 0, 0, 1L << 40);
       if (s.particles.n_unbreakable + s.particles.n_breakable == 0)
         pt.fail("n_unbreakable", "with packing = \"lattice\" give n_unbreakable and/or n_breakable (> 0 in total)");
     }
@@ -184,7 +184,18 @@ Scene load_scene(const std::string& path) { return parse_scene(SceneReader::from
 void check_size(const Scene& s, double max_bytes) {
   double cells = 1;
   for (int d = 0; d < 3; ++d) cells *= std::round(s.domain.size[d] / s.domain.dx) + 2.0;
-  const double bytes = cells * (s.collision.precision == "float" ? 4.0 : 8.0) * 19 * 2 + cells * 2;
+  const double fluid_bytes = s.effects.fluid ? cells * (s.collision.precision == "float" ? 4.0 : 8.0) * 19 * 2 + cells * 2 : 0.0;
+  // ~ 600 B per particle: SoA state, neighbour lists with contact histories, linked cells
+  const double particle_bytes = 600.0 * double(s.particles.n_unbreakable + s.particles.n_breakable);
+  if (particle_bytes > max_bytes) {
+    std::ostringstream o;
+    o.precision(3);
+    o << s.file << ": key 'particles.n_unbreakable': " << double(s.particles.n_unbreakable + s.particles.n_breakable)
+      << " particles would need about " << particle_bytes / 1e9 << " GB, more than the " << max_bytes / 1e9
+      << " GB allowed; use fewer particles";
+    throw SceneError(o.str());
+  }
+  const double bytes = fluid_bytes;
   if (bytes > max_bytes) {
     std::ostringstream o;
     o.precision(3);

@@ -75,7 +75,7 @@ struct ParticleSet {
   std::string materials_file;          // resolved path (data/materials/table1.toml by default)
   std::string packing = "lattice";     // table2 (exact Table 2 counts, settled) | lattice (jittered, no settling)
   int table2_case = 1;                 // 1..8 with packing = table2
-  int n_unbreakable = 0, n_breakable = 0;  // with packing = lattice
+  long n_unbreakable = 0, n_breakable = 0;  // with packing = lattice
   std::uint64_t seed = 1;
   double young_scale = 1.0;            // multiplies Young's moduli (accuracy for time, dem/README.md)
   double dt = 0.0;                     // s; 0: 0.8 x the stable limit

@@ -112,6 +112,7 @@ Simulation::Simulation(const scene::Scene& s) : scene_(s) {
   if (e.turbulence != "none") unavailable(s, "effects.turbulence", "turbulence = \"" + e.turbulence + "\"");
   if (e.fluid && e.particles) unavailable(s, "effects.particles", "particles = true together with the fluid (PSM coupling)");
 
+  scene::check_size(s, 16e9);  // before anything is allocated
   if (e.particles) {
     auto d = build_dem(s);
     dem_ = std::move(d.system);
@@ -123,7 +124,6 @@ Simulation::Simulation(const scene::Scene& s) : scene_(s) {
     total_steps_ = long(std::ceil(s.time.end / dem_dt_ - 1e-9));
     return;
   }
-  scene::check_size(s, 16e9);
   const double nu = s.fluid.kinematic_viscosity();
   units_ = std::make_unique<lbm::UnitConverter>(
       s.time.dt > 0 ? lbm::UnitConverter(s.domain.dx, s.time.dt, s.fluid.density)
