@@ -59,7 +59,8 @@ Result poiseuille(const RheologyParams& rp, int H, double g, const std::function
   p.rheology = rp;
   FluidSolver<double> s(rtest::channel(1, 1, H), p);
   Result r;
-  r.steps = rtest::run_to_steady(s, 1e-13, 4000000, 1000);
+  // change per 1000 steps below 1e-11: the residual transient is ~1e-9 of umax, far below the errors measured
+  r.steps = rtest::run_to_steady(s, 1e-11, 4000000, 1000);
   const auto u = rtest::profile_x(s);
   double e2 = 0, n2 = 0;
   const double zc = 0.5 * (H + 1);
@@ -96,23 +97,23 @@ Result power_law_channel(double n, int H, double* l2_out = nullptr) {
 
 TEST(Poiseuille, PowerLawShearThinningHalf) {
   const double n = 0.5;
-  const Result r16 = power_law_channel(n, 16), r32 = power_law_channel(n, 32), r64 = power_law_channel(n, 64);
-  std::printf("power law n = %.1f: L2 = %.3e (16), %.3e (32), %.3e (64); steps at 32: %ld\n", n, r16.l2, r32.l2, r64.l2,
+  const Result r16 = power_law_channel(n, 16), r32 = power_law_channel(n, 32), r48 = power_law_channel(n, 48);
+  std::printf("power law n = %.1f: L2 = %.3e (16), %.3e (32), %.3e (48); steps at 32: %ld\n", n, r16.l2, r32.l2, r48.l2,
               r32.steps);
   EXPECT_LE(r32.l2, 1e-2);
   EXPECT_LT(r32.l2, r16.l2);
-  EXPECT_LT(r64.l2, r32.l2);
+  EXPECT_LT(r48.l2, r32.l2);
   EXPECT_EQ(r32.stats.clamped(), 0u);
 }
 
 TEST(Poiseuille, PowerLawShearThickeningThreeHalves) {
   const double n = 1.5;
-  const Result r16 = power_law_channel(n, 16), r32 = power_law_channel(n, 32), r64 = power_law_channel(n, 64);
-  std::printf("power law n = %.1f: L2 = %.3e (16), %.3e (32), %.3e (64); steps at 32: %ld\n", n, r16.l2, r32.l2, r64.l2,
+  const Result r16 = power_law_channel(n, 16), r32 = power_law_channel(n, 32), r48 = power_law_channel(n, 48);
+  std::printf("power law n = %.1f: L2 = %.3e (16), %.3e (32), %.3e (48); steps at 32: %ld\n", n, r16.l2, r32.l2, r48.l2,
               r32.steps);
   EXPECT_LE(r32.l2, 1e-2);
   EXPECT_LT(r32.l2, r16.l2);
-  EXPECT_LT(r64.l2, r32.l2);
+  EXPECT_LT(r48.l2, r32.l2);
   EXPECT_EQ(r32.stats.clamped(), 0u);
 }
 

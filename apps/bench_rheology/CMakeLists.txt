@@ -1,0 +1,2 @@
+add_executable(bench_rheology main.cpp)
+target_link_libraries(bench_rheology PRIVATE debris_lbm debris_flags)
