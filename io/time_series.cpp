@@ -90,6 +90,7 @@ void TimeSeriesWriter::append(const std::vector<double>& row) {
 
 void TimeSeriesWriter::close() {
   if (!impl_ || impl_->file < 0) return;
+  Silence quiet;
   for (hid_t ds : impl_->sets) H5Dclose(ds);
   impl_->sets.clear();
   H5Fclose(impl_->file);

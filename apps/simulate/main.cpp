@@ -4,6 +4,7 @@
 // nothing; a run that goes numerically wrong exits 3 with where and why.
 #include <CLI/CLI.hpp>
 
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -15,6 +16,11 @@
 #include "io/time_series.hpp"
 #include "lbm/units.hpp"
 
+namespace {
+volatile std::sig_atomic_t g_stop = 0;
+extern "C" void on_signal(int sig) { g_stop = sig; }
+}  // namespace
+
 int main(int argc, char** argv) {
   CLI::App app{"simulate: run a debris-flow engine scene (TOML) and write its outputs"};
   std::string scene_path, out;
@@ -24,6 +30,7 @@ int main(int argc, char** argv) {
   app.add_flag("--force", force, "overwrite a non-empty output directory");
   app.add_flag("--no-plots", no_plots, "skip the PNG plots");
   CLI11_PARSE(app, argc, argv);
+  std::signal(SIGXFSZ, SIG_IGN);  // a file-size limit makes writes fail (reported) instead of killing us
 
   std::unique_ptr<coupling::Simulation> sim;
   try {
@@ -101,7 +108,19 @@ int main(int argc, char** argv) {
     try {
       write_record();
       write_frame();
+      std::signal(SIGINT, on_signal);
+      std::signal(SIGTERM, on_signal);
       while (sim->steps_done() < sim->total_steps()) {
+        if (g_stop) {  // Ctrl-C / SIGTERM: the step is finished; record it and stop cleanly
+          write_record();
+          progress.finish();
+          std::fprintf(stderr,
+                       "simulate: stopped by signal %d at t = %g s (step %ld of %ld); the outputs so far are complete in %s. "
+                       "Resuming is not available yet: rerun with --force to start again.\n",
+                       int(g_stop), sim->time(), sim->steps_done(), sim->total_steps(), out.c_str());
+          status = 130;
+          break;
+        }
         sim->step();
         if (sim->steps_done() % every == 0 || sim->steps_done() == sim->total_steps()) write_record();
         write_frame();
@@ -124,7 +143,9 @@ int main(int argc, char** argv) {
     io::write_text_atomically(out + "/scene.toml", copy.str());
   } catch (const io::IoError& e) {
     std::fprintf(stderr, "simulate: output error: %s\n", e.what());
-    return 4;
+    std::fflush(stderr);
+    // The HDF5 library's exit handlers would retry the failed writes and may crash: leave now.
+    std::_Exit(4);
   }
   std::fprintf(stderr, "simulate: outputs in %s (series.h5, profile.h5, scene.toml)\n", out.c_str());
   if (!no_plots && status == 0) {

@@ -97,3 +97,38 @@ TEST(SimulateApp, DryGranularCollapseLoadsTheBarrierOnlyAfterArrival) {
   EXPECT_TRUE(fs::exists(out / "particles_0000.h5"));
   fs::remove_all(dir);
 }
+
+TEST(SimulateApp, FullDiskAndUnwritableDirectoryAreClearErrors) {
+  const auto dir = tmpdir("disk");
+  fs::create_directories(dir);
+  const auto scene = (fs::path(DEBRIS_SOURCE_DIR) / "data/scenes/demo_inclined_channel.toml").string();
+  // A 64 KiB file-size limit: the series outgrows it during the run.
+  const std::string cmd = "bash -c 'ulimit -f 64; " + std::string(SIMULATE_EXE) + " --scene " + scene + " --out " +
+                          (dir / "out").string() + " --no-plots' > " + (dir / "log").string() + " 2>&1";
+  const int st = std::system(cmd.c_str());
+  ASSERT_TRUE(WIFEXITED(st));
+  EXPECT_EQ(WEXITSTATUS(st), 4);
+  std::ifstream log(dir / "log");
+  const std::string text((std::istreambuf_iterator<char>(log)), {});
+  EXPECT_NE(text.find("output error"), std::string::npos) << text;
+  EXPECT_NE(text.find("disk full"), std::string::npos) << text;
+  // An output directory that cannot be created: exit 2, nothing written.
+  EXPECT_EQ(run("--scene " + scene + " --out /proc/debris_cannot_be_here --no-plots"), 2);
+  fs::remove_all(dir);
+}
+
+TEST(SimulateApp, SigtermStopsCleanlyWithCompleteOutputs) {
+  const auto dir = tmpdir("sigterm");
+  const auto scene = (fs::path(DEBRIS_SOURCE_DIR) / "data/scenes/demo_inclined_channel.toml").string();
+  const auto out = dir / "out";
+  const std::string cmd = "bash -c '" + std::string(SIMULATE_EXE) + " --scene " + scene + " --out " + out.string() +
+                          " --no-plots > /dev/null 2>&1 & pid=$!; sleep 2; kill -TERM $pid; wait $pid; exit $?'";
+  const int st = std::system(cmd.c_str());
+  ASSERT_TRUE(WIFEXITED(st));
+  EXPECT_EQ(WEXITSTATUS(st), 130);
+  const auto t = io::read_column((out / "series.h5").string(), "time");
+  ASSERT_GE(t.size(), 2u);
+  EXPECT_LT(t.back(), 4.0);  // stopped before the end
+  EXPECT_TRUE(fs::exists(out / "scene.toml"));
+  fs::remove_all(dir);
+}
