@@ -346,24 +346,53 @@ void FreeSurfaceSolver<T, Relax>::kernel(const Col& col) {
 #pragma omp for schedule(dynamic, 16)
     for (std::size_t sp = 0; sp < nspans; ++sp) {
       const std::size_t base = spans_[sp].start, len = spans_[sp].length;
-      for (std::size_t k = 0; k < len; ++k) {
+      std::size_t k = 0;
+      while (k < len) {
+        // Runs of liquid cells take a branch-free path that the compiler vectorises across cells
+        // (same structure as the plain core's kernel); interface cells take the general path.
+        std::size_t k1 = k;
+        while (k1 < len && flags[base + k1] == fs::kLiquid) ++k1;
+        if (k1 > k) {
+          const std::size_t c0 = base + k, n = k1 - k;
+#pragma GCC ivdep
+          for (std::size_t q = 0; q < n; ++q) {
+            const std::size_t cell = c0 + q;
+            T s[Q], seq[Q], j[3], u[3], F[3], drho;
+            double dm = 0.0;
+            s[0] = in[0][cell];
+#pragma GCC unroll 18
+            for (int i = 1; i < Q; ++i) {
+              const T fo = in[opp[i]][cell];
+              const T fin = in[i][cell - off[i]];
+              const bool wall = (flags[cell - off[i]] & fs::kWall) != 0;  // half-way bounce-back
+              s[i] = wall ? fo : fin;
+              dm += wall ? 0.0 : double(fin) - double(fo);  // (1a) full exchange
+            }
+            mass_[cell] += dm;
+            moments(s, drho, j);
+            const T rho = T(1) + drho;
+            F[0] = rho * grav[0]; F[1] = rho * grav[1]; F[2] = rho * grav[2];
+            const T inv_rho = T(1) / rho;
+            u[0] = (j[0] + T(0.5) * F[0]) * inv_rho;
+            u[1] = (j[1] + T(0.5) * F[1]) * inv_rho;
+            u[2] = (j[2] + T(0.5) * F[2]) * inv_rho;
+            equilibrium_shifted(drho, rho, u, seq);
+            const T omega = relax_t(cell, s, seq, rho, u, F);
+            col_t.collide(s, seq, omega, u, F);
+#pragma GCC unroll 19
+            for (int i = 0; i < Q; ++i) out[i][cell] = s[i];
+            rho_[cell] = rho;
+            u_[0][cell] = u[0]; u_[1][cell] = u[1]; u_[2][cell] = u[2];
+          }
+          k = k1;
+          continue;
+        }
         const std::size_t cell = base + k;
-        const std::uint8_t fl = flags[cell];
+        ++k;
         T s[Q], seq[Q], j[3], u[3], F[3], drho;
         double dm = 0.0;
         s[0] = in[0][cell];
-        if (fl == fs::kLiquid) {
-          for (int i = 1; i < Q; ++i) {
-            const std::size_t nb = cell - off[i];  // pull source x - c_i
-            const T fo = in[opp[i]][cell];
-            if (flags[nb] & fs::kWall) {
-              s[i] = fo;  // half-way bounce-back
-            } else {
-              s[i] = in[i][nb];
-              dm += double(s[i]) - double(fo);  // (1a) full exchange
-            }
-          }
-        } else {
+        {
           // Interface cell. Reconstruction uses this cell's velocity of the previous step.
           const T uo[3] = {u_[0][cell], u_[1][cell], u_[2][cell]};
           const T usq = T(1.5) * (uo[0] * uo[0] + uo[1] * uo[1] + uo[2] * uo[2]);

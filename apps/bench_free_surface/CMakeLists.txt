@@ -1,0 +1,2 @@
+add_executable(bench_free_surface main.cpp)
+target_link_libraries(bench_free_surface PRIVATE debris_lbm debris_flags)

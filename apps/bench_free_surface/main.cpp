@@ -1,0 +1,124 @@
+// bench_free_surface: the free-surface dam break (Martin & Moyce set-up, TRT, real water viscosity
+// with Smagorinsky, double) against the plain fluid core on the same box, and the cost of gas:
+// the same dam break in a box with twice the gas volume (tank made taller). Prints, asserts nothing.
+//   bench_free_surface [cells_per_a=48] [span=16] [steps=100] [repeats=3]
+// MLUPS are quoted over liquid+interface cells (the work done) and over all cells of the box.
+#include <omp.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <memory>
+#include <vector>
+
+#include "lbm/fluid_solver.hpp"
+#include "lbm/free_surface/free_surface_solver.hpp"
+#include "lbm/rheology/smagorinsky.hpp"
+#include "lbm/units.hpp"
+
+using namespace lbm;
+using clk = std::chrono::steady_clock;
+
+namespace {
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+struct Box {
+  int N, nx, ny, nz;
+  double g, tau;
+};
+
+Box make_box(int N, int span, double height_over_a) {
+  const double a = 0.05715, dx = a / N;
+  const UnitConverter uc = UnitConverter::from_lattice_velocity(dx, 2.0, 0.1, 1000.0);
+  return {N, 5 * N, span, int(height_over_a * N + 0.5), uc.acceleration_to_lattice(9.81), uc.tau_for_viscosity(1e-6)};
+}
+
+using Les = SmagorinskyOmega<double>;
+using FsSolver = FreeSurfaceSolver<double, Les>;
+
+std::unique_ptr<FsSolver> make_dam_break(const Box& b) {
+  FreeSurfaceParams p;
+  p.tau = b.tau;
+  p.gravity = {0.0, 0.0, -b.g};
+  auto s = std::make_unique<FsSolver>(Geometry(Grid(b.nx, b.ny, b.nz), {false, true, false}, {0, 1, 2, 2, 2, 3}), p,
+                                      make_smagorinsky<double>(b.tau, 0.17));
+  const int N = b.N;
+  const double g = b.g;
+  s->initialize([&](int x, int, int z, double& f, double& rho, std::array<double, 3>& u) {
+    f = (x <= N && z <= 2 * N) ? 1.0 : 0.0;
+    rho = 1.0 + 3.0 * g * std::max(0.0, 2.0 * N - (z - 0.5));
+    u = {0.0, 0.0, 0.0};
+  });
+  return s;
+}
+
+double time_steps(FsSolver& s, int steps, double& active) {
+  const auto t0 = clk::now();
+  double act = 0;
+  for (int k = 0; k < steps; ++k) {
+    s.step();
+    act += double(s.active_cells());
+  }
+  active = act / steps;
+  return std::chrono::duration<double>(clk::now() - t0).count() / steps;
+}
+
+double time_plain(const Box& b, int steps, int repeats) {
+  FluidParams p;
+  p.tau = b.tau < 0.51 ? 0.51 : b.tau;  // the plain core has no LES: a stable constant tau, same kernel cost
+  p.gravity = {0.0, 0.0, -b.g};
+  FluidSolver<double> s(Geometry(Grid(b.nx, b.ny, b.nz), {false, true, false}, {0, 1, 2, 2, 2, 3}), p);
+  for (int k = 0; k < 5; ++k) s.step();
+  std::vector<double> t;
+  for (int r = 0; r < repeats; ++r) {
+    const auto t0 = clk::now();
+    for (int k = 0; k < steps; ++k) s.step();
+    t.push_back(std::chrono::duration<double>(clk::now() - t0).count() / steps);
+  }
+  return median(t);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const int N = argc > 1 ? std::atoi(argv[1]) : 48;
+  const int span = argc > 2 ? std::atoi(argv[2]) : 16;
+  const int steps = argc > 3 ? std::atoi(argv[3]) : 100;
+  const int repeats = argc > 4 ? std::atoi(argv[4]) : 3;
+  const int warm = 4 * N;  // the collapse is under way
+  const Box base = make_box(N, span, 2.5);
+  // Twice the gas volume: gas = 5a*2.5a - 2a^2 = 10.5 a^2 per unit span -> 21 a^2, height 4.6 a.
+  const Box tall = make_box(N, span, 4.6);
+  std::printf("bench_free_surface: a/dx = %d, span %d, threads %d, tau - 1/2 = %.2e (water) with Smagorinsky C_s = 0.17\n", N,
+              span, omp_get_max_threads(), base.tau - 0.5);
+  std::printf("box %d x %d x %d = %.2f M cells; tall box %d x %d x %d = %.2f M cells\n", base.nx, base.ny, base.nz,
+              double(base.nx) * base.ny * base.nz / 1e6, tall.nx, tall.ny, tall.nz, double(tall.nx) * tall.ny * tall.nz / 1e6);
+  // Both boxes evolve identically (the extra gas is above the splash); they are timed in alternating
+  // chunks so that machine noise hits both alike, and the ratio is the median of the chunk ratios.
+  auto sb = make_dam_break(base), st = make_dam_break(tall);
+  for (int k = 0; k < warm; ++k) { sb->step(); st->step(); }
+  std::vector<double> r_base, r_tall, ratio;
+  double ab = 0, at = 0;
+  for (int rep = 0; rep < 2 * repeats + 1; ++rep) {
+    r_base.push_back(time_steps(*sb, steps, ab));
+    r_tall.push_back(time_steps(*st, steps, at));
+    ratio.push_back(r_tall.back() / r_base.back());
+  }
+  const double tb = median(r_base), tt = median(r_tall);
+  struct { double active, cells; } fb{ab, double(base.nx) * base.ny * base.nz};
+  const double tp = time_plain(base, steps, repeats);
+  std::printf("free surface (dam break):  %.3f ms/step, %.0f liquid+interface cells: %.1f MLUPS over active cells, %.1f MLUPS over all cells\n",
+              tb * 1e3, fb.active, fb.active / tb / 1e6, fb.cells / tb / 1e6);
+  std::printf("plain fluid core, same box (all cells fluid): %.3f ms/step: %.1f MLUPS\n", tp * 1e3, fb.cells / tp / 1e6);
+  std::printf("free surface per active cell vs plain core per cell: %.2f x the cost\n", (tb / fb.active) / (tp / fb.cells));
+  std::printf("doubled gas volume: %.3f ms/step (%.0f active cells) vs %.3f ms/step (%.0f): median chunk ratio %.3f (limit 1.15)\n",
+              tt * 1e3, at, tb * 1e3, ab, median(ratio));
+  std::printf("  chunk ratios:");
+  for (double r : ratio) std::printf(" %.3f", r);
+  std::printf("\n");
+}

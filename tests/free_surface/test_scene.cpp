@@ -1,0 +1,43 @@
+// The dam-break scene file and the [free_surface] keys through the validated reader: the shipped
+// scene loads; unknown keys, bad choices and out-of-range values are refused naming the key.
+#include <gtest/gtest.h>
+
+#include "coupling/scene_free_surface.hpp"
+
+namespace {
+const std::string kScene = std::string(DEBRIS_SOURCE_DIR) + "/data/scenes/dam_break_martin_moyce.toml";
+
+std::string error_of(const std::string& toml) {
+  try {
+    scene::parse_dam_break_scene(scene::SceneReader::from_string(toml, "test.toml"), DEBRIS_SOURCE_DIR);
+  } catch (const scene::SceneError& e) {
+    return e.what();
+  }
+  return "";
+}
+const std::string kMinimal = "[dam_break]\ncolumn_width = 0.05715\n[fluid]\n[time]\n[reference]\n";
+}  // namespace
+
+TEST(DamBreakScene, ShippedSceneLoads) {
+  const auto d = scene::load_dam_break_scene(kScene, DEBRIS_SOURCE_DIR);
+  EXPECT_DOUBLE_EQ(d.setup.a, 0.05715);
+  EXPECT_DOUBLE_EQ(d.setup.n2, 2.0);
+  EXPECT_DOUBLE_EQ(d.setup.viscosity, 1e-3);
+  EXPECT_TRUE(d.setup.smagorinsky);
+  EXPECT_EQ(d.setup.reconstruction, lbm::fs::Reconstruction::gas_links);
+  EXPECT_DOUBLE_EQ(d.gate_delay_T, 0.175);
+}
+
+TEST(DamBreakScene, MinimalSceneTakesDefaults) {
+  EXPECT_EQ(error_of(kMinimal), "");
+}
+
+TEST(DamBreakScene, BadInputsNameTheKey) {
+  EXPECT_NE(error_of(kMinimal + "[free_surface]\nreconstruction = \"normal\"\n").find("free_surface.reconstruction"), std::string::npos);
+  EXPECT_NE(error_of(kMinimal + "[free_surface]\nhysteresis = 0.5\n").find("free_surface.hysteresis"), std::string::npos);
+  EXPECT_NE(error_of(kMinimal + "[free_surface]\nkappa = 0.001\n").find("kappa"), std::string::npos);
+  EXPECT_NE(error_of("[dam_break]\ncolumn_width = -1.0\n[fluid]\n[time]\n[reference]\n").find("dam_break.column_width"), std::string::npos);
+  EXPECT_NE(error_of("[dam_break]\ncolumn_width = 0.05\ntank_length = 0.06\n[fluid]\n[time]\n[reference]\n").find("dam_break.tank_length"),
+            std::string::npos);
+  EXPECT_NE(error_of(kMinimal + "[turbulence]\nmodel = \"les\"\n").find("turbulence.model"), std::string::npos);
+}
