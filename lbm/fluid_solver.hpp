@@ -13,6 +13,7 @@
 #include "lbm/forcing.hpp"
 #include "lbm/periodic.hpp"
 #include "lbm/populations.hpp"
+#include "lbm/psm/psm_kernel.hpp"
 #include "lbm/rheology/rheology_fields.hpp"
 #include "lbm/rheology/rheology_params.hpp"
 #include "lbm/stream_collide.hpp"
@@ -74,6 +75,14 @@ class FluidSolver {
 
   std::size_t memory_bytes() const;
 
+  // Partially saturated cells (DESIGN 7.1, lbm/psm/): with a coverage attached, each step runs the
+  // plain kernel over coverage->uncovered and the PSM kernel over coverage->covered (same policies);
+  // the owner (coupling/) refills it before every step. nullptr detaches (the plain core again).
+  void attach_coverage(psm::SolidCoverage* coverage) { coverage_ = coverage; }
+  const std::vector<Span>& fluid_spans() const { return spans_; }
+  // rho_f / rho_ref of a cell (1 without the per-cell density field).
+  double fluid_density(std::size_t cell) const { return rheo_.density.empty() ? 1.0 : double(rheo_.density[cell]); }
+
   // Binds the step to a relaxation provider; the collision model and the forcing are chosen
   // here from the params, once per scene (used by select_kernel and lbm/rheology/bind_*.cpp).
   template <class Relax>
@@ -94,7 +103,12 @@ class FluidSolver {
   void run(const Col& col, const Relax& relax, const Force& force) {
     periodic_copy(geometry_.grid(), geometry_.periodic(), f_);
     bounce_back_.apply(f_);
-    stream_collide(geometry_.grid(), f_, g_, spans_, col, relax, force, scratch_, params_.streaming_stores);
+    if (coverage_) {  // partially saturated cells: plain kernel where no solid is, PSM where it is
+      stream_collide(geometry_.grid(), f_, g_, coverage_->uncovered, col, relax, force, scratch_, params_.streaming_stores);
+      psm::stream_collide_psm(geometry_.grid(), f_, g_, *coverage_, col, relax, force);
+    } else {
+      stream_collide(geometry_.grid(), f_, g_, spans_, col, relax, force, scratch_, params_.streaming_stores);
+    }
     f_.swap(g_);
     ++steps_;
   }
@@ -110,6 +124,7 @@ class FluidSolver {
   std::vector<T> omega_;
   RheologyFields<T> rheo_;
   std::function<void()> kernel_;
+  psm::SolidCoverage* coverage_ = nullptr;  // PSM work lists (owned by coupling/), or none
   long steps_ = 0;
 };
 

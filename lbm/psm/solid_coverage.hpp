@@ -1,0 +1,56 @@
+#pragma once
+// Generic per-cell solid contributions for the partially saturated collision (DESIGN 7.1; issue 6).
+// lbm/ never sees a particle: coupling/ fills, once per fluid step, the list of covered cells and,
+// per covered cell ("slot"), the moments of its solid contributions s (lattice units)
+//   E   = sum_s eps_s                      (total solid fraction, capped at 1: Owen et al. 2011),
+//   EU  = sum_s eps_s u_s                  (3 components),
+//   EUU = sum_s eps_s u_s u_s              (6: xx, yy, zz, xy, xz, yz),
+// and splits the static fluid spans into `uncovered` (run by the plain kernel, unchanged) and
+// `covered` spans (run by the PSM kernel). The weights B_s of Noble & Torczynski (1998) are formed
+// in the kernel from E and the cell's own tau of this step (so rheology/LES stay fresh):
+//   B = E (tau - 1/2) / ((1 - E) + (tau - 1/2)),   B_s = B eps_s / E   (see docs/psm.md, "several
+// particles per cell": for one contribution this is exactly NT's B(eps_s)).
+// The kernel returns per slot q = (B/E) rho and m = (B/E) rho u (u with the Guo half-force shift),
+// from which coupling/ forms the momentum the fluid gives contribution s in this step:
+//   F_s = sum_cells eps_s (m - q u_s) = sum_cells B_s rho (u - u_s)     (lattice, kinematic).
+// All arrays are SoA and sized by the builder; nothing is allocated by the kernel.
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "lbm/stream_collide.hpp"
+
+namespace lbm::psm {
+
+struct CoveredSpan {
+  std::size_t start;    // linear index of the first cell
+  std::uint32_t length;
+  std::uint32_t slot;   // slot of the first cell; the span's cells have consecutive slots
+};
+
+struct SolidCoverage {
+  std::vector<Span> uncovered;        // work list of the plain kernel
+  std::vector<CoveredSpan> covered;   // work list of the PSM kernel
+  std::size_t slots = 0;              // number of covered cells
+  // inputs per slot
+  std::vector<double> E;
+  std::vector<double> EU[3];
+  std::vector<double> EUU[6];
+  // outputs per slot, written by the PSM kernel
+  std::vector<double> q;
+  std::vector<double> m[3];
+
+  // Grows the per-slot arrays to hold n slots (amortised: capacity is kept between steps).
+  void resize(std::size_t n) {
+    slots = n;
+    if (E.size() >= n) return;
+    const std::size_t cap = n + n / 2 + 64;
+    E.resize(cap);
+    q.resize(cap);
+    for (auto& a : EU) a.resize(cap);
+    for (auto& a : EUU) a.resize(cap);
+    for (auto& a : m) a.resize(cap);
+  }
+};
+
+}  // namespace lbm::psm
