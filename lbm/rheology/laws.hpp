@@ -47,6 +47,7 @@ inline T quadratic_root(T p, T q, T r) {
 
 template <class T>
 struct Newtonian {
+  static constexpr bool uses_strain = false;
   T mu0;
   // G = t - 1/2 - 3 a mu0 - 3 c2 b / t. With t = x + 1/2, x0 = 3 a mu0, D = 3 c2 b:
   //   x^2 + (1/2 - x0) x - (x0/2 + D) = 0   (the Smagorinsky quadratic of Hou et al. 1996 in x).
@@ -65,6 +66,7 @@ struct Newtonian {
 // Both branches increase in t and G = max(G1, G2) (the cap is a min on mu), so x = min(x1, x2).
 template <class T>
 struct Bingham {
+  static constexpr bool uses_strain = true;
   T tau0, mu_p, mu_max;
   template <bool LES>
   inline Solved<T> solve(T b, T a, T c2, T x_min, T x_max) const {
@@ -138,6 +140,7 @@ inline Solved<T> solve_bracketed(const Law& law, T b, T a, T c2, T x_min, T x_ma
 
 template <class T>
 struct PowerLaw {
+  static constexpr bool uses_strain = true;
   T K, n, mu_max;
   inline T mu(T gd, T& dmu) const {
     const T m = K * std::pow(gd, n - T(1));
@@ -154,6 +157,7 @@ struct PowerLaw {
 
 template <class T>
 struct HerschelBulkley {
+  static constexpr bool uses_strain = true;
   T tau0, K, n, mu_max;
   inline T mu(T gd, T& dmu) const {
     const T pl = K * std::pow(gd, n - T(1));
@@ -171,6 +175,7 @@ struct HerschelBulkley {
 
 template <class T>
 struct HerschelBulkleyPapanastasiou {
+  static constexpr bool uses_strain = true;
   T tau0, K, n, m, mu_max;  // m: regularisation time (lattice steps)
   inline T mu(T gd, T& dmu) const {
     const T x = m * gd;

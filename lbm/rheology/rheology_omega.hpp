@@ -27,7 +27,9 @@ struct RheologyOmega {
   inline rheology::Solved<T> solve(T b, T a) const { return law.template solve<LES>(b, a, c2, x_min, x_max); }
 
   inline T operator()(std::size_t cell, const T* s, const T* seq, T rho, const T* u, const T* F) const {
-    const T b = rheology::strain_rate_times_tau(s, seq, rho, u, F);
+    // A Newtonian law without LES needs no strain rate (per-cell fields only): skip the flux.
+    T b = T(0);
+    if constexpr (LES || Law::uses_strain) b = rheology::strain_rate_times_tau(s, seq, rho, u, F);
     const rheology::Solved<T> r = law.template solve<LES>(b, cells(cell), c2, x_min, x_max);
     flags(cell, r.state);
     return T(1) / (r.x + T(0.5));
