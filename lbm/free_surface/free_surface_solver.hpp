@@ -8,7 +8,8 @@
 // flag-free. Cells are liquid / interface / gas / wall (cell_flags.hpp); each liquid or interface
 // cell carries populations, a mass m and a fill level eps. One step is, in the literature order:
 //
-//   0. periodic_exchange()         ghost copy of flags, fill and populations (periodic axes only)
+//   0. periodic_exchange()         ghost copy of flags, fill and populations (periodic axes only,
+//                                  rows holding liquid only)
 //   1. stream_exchange_collide()   fused: pull streaming with half-way bounce-back at walls;
 //                                  (1a) mass exchange over every link (Koerner eq. 7-9):
 //                                       liquid-liquid / liquid-interface: dm = f_i(x-c_i) - f_ibar(x),
@@ -197,7 +198,12 @@ class FreeSurfaceSolver {
   std::vector<std::uint8_t> row_active_;  // per (y,z) row of the grid
   std::vector<Span> spans_;
   std::size_t spans_rows_ = 0, active_cells_ = 0;
-  std::vector<std::pair<std::size_t, std::size_t>> periodic_pairs_;  // (ghost, image)
+  std::vector<std::pair<std::size_t, std::size_t>> periodic_pairs_;  // (ghost, image), by image row
+  struct PeriodicRun {
+    std::size_t begin, end, row;
+    bool was_active;
+  };
+  std::vector<PeriodicRun> periodic_runs_;
   std::vector<std::size_t> to_fill_, to_empty_, created_;
   std::vector<Excess> excess_;
   std::vector<std::vector<std::size_t>> tl_fill_, tl_empty_;
@@ -233,6 +239,16 @@ void FreeSurfaceSolver<T, Relax>::setup() {
           periodic_pairs_.push_back({c, geo_.periodic_image(x, y, z)});
         }
       }
+  auto image_row = [&](std::size_t cell) { return cell / g.sx; };  // = z * sy + y
+  std::sort(periodic_pairs_.begin(), periodic_pairs_.end(), [&](const auto& a, const auto& b) {
+    return image_row(a.second) != image_row(b.second) ? image_row(a.second) < image_row(b.second) : a.first < b.first;
+  });
+  for (std::size_t k = 0; k < periodic_pairs_.size();) {
+    std::size_t e = k;
+    while (e < periodic_pairs_.size() && image_row(periodic_pairs_[e].second) == image_row(periodic_pairs_[k].second)) ++e;
+    periodic_runs_.push_back({k, e, image_row(periodic_pairs_[k].second), true});
+    k = e;
+  }
   if (p_.model == CollisionModel::bgk) collision_ = BGK{};
   else collision_ = TRT{p_.magic};
   tl_fill_.resize(omp_get_max_threads());
@@ -300,16 +316,20 @@ void FreeSurfaceSolver<T, Relax>::step() {
 // liquid/interface images, so gas costs one byte per ghost).
 template <class T, class Relax>
 void FreeSurfaceSolver<T, Relax>::periodic_exchange() {
-  const std::size_t n = periodic_pairs_.size();
-  if (n == 0) return;
-#pragma omp parallel for schedule(static) if (n > 65536)
-  for (std::size_t k = 0; k < n; ++k) {
-    const auto [gh, im] = periodic_pairs_[k];
-    const std::uint8_t fl = flags_[im] & fs::kTypeMask;
-    flags_[gh] = fl;
-    fill_[gh] = fill_[im];
-    if (fl & (fs::kLiquid | fs::kInterface))
-      for (int i = 0; i < d3q19::Q; ++i) f_[i][gh] = f_[i][im];
+  // Ghosts are grouped by the (y,z) row of their image: only rows that hold liquid now, or held it
+  // at the previous exchange (so that their ghosts learn they became gas), are copied.
+  for (auto& run : periodic_runs_) {
+    const bool active = row_active_[run.row] != 0;
+    if (!active && !run.was_active) continue;
+    run.was_active = active;
+    for (std::size_t k = run.begin; k < run.end; ++k) {
+      const auto [gh, im] = periodic_pairs_[k];
+      const std::uint8_t fl = flags_[im] & fs::kTypeMask;
+      flags_[gh] = fl;
+      fill_[gh] = fill_[im];
+      if (fl & (fs::kLiquid | fs::kInterface))
+        for (int i = 0; i < d3q19::Q; ++i) f_[i][gh] = f_[i][im];
+    }
   }
 }
 
