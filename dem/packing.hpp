@@ -12,6 +12,12 @@
 // the kinetic energy falls below `compact_ke`, then friction `arrest_friction` is switched on to
 // freeze that dense packing until the kinetic energy is below `ke_threshold`. It reports the
 // height reached and the packing fractions; counts are never changed.
+//
+// Measured (seed 1, settle E = 5e7 Pa, e = 0.3, 1 thread; test DISABLED_FullSettleAllCases, ~1 s of
+// settling, 36k-59k steps per case): mean surface height 0.287-0.297 m, highest sphere top
+// 0.296-0.307 m, bulk solid fraction (sampled away from walls and top) 0.644 (case 1, monodisperse)
+// and 0.656-0.664 (cases 2-8). So all eight cases fit the 0.3 m box on average, with a few
+// spheres of the rough top up to 7 mm above it.
 #include <array>
 #include <cstdint>
 #include <vector>
