@@ -27,7 +27,8 @@ find_package(OpenVDB REQUIRED)
 
 # Flags for the project's own code only (dependencies come in as system headers).
 add_library(debris_flags INTERFACE)
-target_compile_options(debris_flags INTERFACE -Wall -Wextra $<$<BOOL:${DEBRIS_NATIVE}>:-march=native>)
+# -fno-math-errno: sqrt/pow without the errno path, so the cell loops vectorise (errno is never read)
+target_compile_options(debris_flags INTERFACE -Wall -Wextra -fno-math-errno $<$<BOOL:${DEBRIS_NATIVE}>:-march=native>)
 target_link_libraries(debris_flags INTERFACE OpenMP::OpenMP_CXX)
 
 add_subdirectory(lbm)

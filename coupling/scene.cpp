@@ -104,6 +104,8 @@ Scene parse_scene(const SceneReader& reader) {
     s.fluid.initial_velocity = fl.vec3_or("initial_velocity", {0, 0, 0}, {-1e3, 1e3}, "m/s");
     s.fluid.lid_velocity = fl.vec3_or("lid_velocity", {0, 0, 0}, {-1e3, 1e3}, "m/s");
     fl.finish();
+    s.rheology = read_rheology(root.optional_table("rheology"), root.optional_table("turbulence"), s.effects.rheology,
+                               s.effects.turbulence);
   } else if (root.has("fluid")) {
     root.fail("fluid", "given, but effects.fluid = false; remove the table or enable the fluid");
   }

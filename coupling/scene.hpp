@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "coupling/scene_reader.hpp"
+#include "coupling/scene_rheology.hpp"
 
 namespace scene {
 
@@ -98,6 +99,7 @@ struct Scene {
   Time time;
   Collision collision;
   Effects effects;
+  RheologySI rheology;                 // [rheology] and [turbulence], SI (coupling/scene_rheology.hpp)
   Channel channel;
   ParticleSet particles;
   Output output;

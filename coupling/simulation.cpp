@@ -27,6 +27,7 @@ struct Simulation::FluidRun {
   virtual std::size_t cells() const = 0;
   virtual std::size_t memory() const = 0;
   virtual double mass() const = 0;
+  virtual lbm::RheologyStats rheology() const = 0;
   virtual void fill(Record& r, const lbm::UnitConverter& uc, int walls) const = 0;
   virtual Profile profile(const lbm::UnitConverter& uc) const = 0;
 };
@@ -41,6 +42,7 @@ struct Simulation::FluidRunT final : Simulation::FluidRun {
   std::size_t cells() const override { return solver.fluid_cells(); }
   std::size_t memory() const override { return solver.memory_bytes(); }
   double mass() const override { return solver.total_mass(); }
+  lbm::RheologyStats rheology() const override { return solver.rheology_stats(); }
 
   void fill(Record& r, const lbm::UnitConverter& uc, int walls) const override {
     const lbm::Grid& g = solver.grid();
@@ -108,8 +110,6 @@ struct Simulation::FluidRunT final : Simulation::FluidRun {
 Simulation::Simulation(const scene::Scene& s) : scene_(s) {
   const auto& e = s.effects;
   if (e.free_surface) unavailable(s, "effects.free_surface", "free_surface = true");
-  if (e.rheology != "newtonian") unavailable(s, "effects.rheology", "rheology = \"" + e.rheology + "\"");
-  if (e.turbulence != "none") unavailable(s, "effects.turbulence", "turbulence = \"" + e.turbulence + "\"");
   if (e.fluid && e.particles) unavailable(s, "effects.particles", "particles = true together with the fluid (PSM coupling)");
 
   scene::check_size(s, 16e9);  // before anything is allocated
@@ -131,7 +131,7 @@ Simulation::Simulation(const scene::Scene& s) : scene_(s) {
                                                                 s.fluid.density));
   const auto model = s.collision.model == "bgk" ? lbm::CollisionModel::bgk : lbm::CollisionModel::trt;
   try {
-    stability_ = lbm::check_stability(*units_, nu, s.time.max_velocity, model, false);
+    stability_ = lbm::check_stability(*units_, nu, s.time.max_velocity, model, s.rheology.smagorinsky);
   } catch (const lbm::UnitsError& err) {
     throw SimulationError(s.file + ": " + err.what());
   }
@@ -158,6 +158,7 @@ Simulation::Simulation(const scene::Scene& s) : scene_(s) {
   p.magic = s.collision.magic;
   p.tau = stability_.tau;
   p.gravity = units_->acceleration_to_lattice(s.domain.gravity_vector());
+  if (e.rheology != "newtonian" || s.rheology.smagorinsky) p.rheology = scene::to_lattice(s.rheology, *units_, s.file);
   const std::array<double, 3> u0{units_->velocity_to_lattice(s.fluid.initial_velocity[0]),
                                  units_->velocity_to_lattice(s.fluid.initial_velocity[1]),
                                  units_->velocity_to_lattice(s.fluid.initial_velocity[2])};
@@ -202,6 +203,9 @@ Record Simulation::record() const {
   if (fluid_) {
     fluid_->fill(r, *units_, int(wall_names_.size()));
     r.mass_error = (fluid_->mass() - mass0_) / mass0_;
+    const auto rs = fluid_->rheology();
+    r.tau_capped = double(rs.capped);
+    r.tau_clamped = double(rs.clamped());
   }
   if (dem_) {
     const auto& P = dem_->particles();

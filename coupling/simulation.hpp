@@ -30,6 +30,7 @@ struct Record {
   double mean_velocity_x = 0;            // m/s, over fluid cells
   double max_speed = 0;                  // m/s
   double mass_error = 0;                 // relative to the initial fluid mass
+  double tau_capped = 0, tau_clamped = 0;  // rheology: cells at the viscosity cap / with tau clamped
   std::vector<std::array<double, 3>> wall_forces;  // N, fluid on each wall
   // Particles (when enabled): solid load on each DEM wall, counts, front
   std::vector<std::array<double, 3>> solid_wall_forces;  // N

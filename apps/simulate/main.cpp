@@ -59,6 +59,10 @@ int main(int argc, char** argv) {
       {"wall_time", "s", "wall-clock time since the start"}};
   for (const auto& w : sim->wall_names())
     for (const char* ax : {"x", "y", "z"}) cols.push_back({"force_" + w + "_" + ax, "N", "fluid force on wall " + w});
+  if (sim->has_fluid()) {
+    cols.push_back({"tau_capped", "1", "cells at the viscosity cap (unyielded) in the last step"});
+    cols.push_back({"tau_clamped", "1", "cells whose tau was clamped to the collision model's range"});
+  }
   if (sim->has_particles()) {
     cols.push_back({"kinetic_energy_solid", "J", "kinetic energy of the particles"});
     cols.push_back({"particles", "1", "particles present"});
@@ -78,6 +82,7 @@ int main(int argc, char** argv) {
       const auto r = sim->record();
       std::vector<double> row = {r.time, r.kinetic_energy, r.mean_velocity_x, r.max_speed, r.mass_error, progress.elapsed()};
       for (const auto& f : r.wall_forces) row.insert(row.end(), f.begin(), f.end());
+      if (sim->has_fluid()) row.insert(row.end(), {r.tau_capped, r.tau_clamped});
       if (sim->has_particles()) {
         row.insert(row.end(), {r.kinetic_energy_solid, r.particles, r.broken_volume, r.solid_volume, r.front_x});
         for (const auto& f : r.solid_wall_forces) row.insert(row.end(), f.begin(), f.end());
@@ -85,7 +90,8 @@ int main(int argc, char** argv) {
       series.append(row);
       char extra[128];
       if (sim->has_fluid())
-        std::snprintf(extra, sizeof extra, "u_max %.3g m/s | mass err %.1e", r.max_speed, r.mass_error);
+        std::snprintf(extra, sizeof extra, "u_max %.3g m/s | mass err %.1e | tau clamped %.0f", r.max_speed, r.mass_error,
+                      r.tau_clamped);
       else
         std::snprintf(extra, sizeof extra, "%.0f particles | front %.3f m | KE %.3g J", r.particles, r.front_x,
                       r.kinetic_energy_solid);

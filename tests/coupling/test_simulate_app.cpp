@@ -132,3 +132,23 @@ TEST(SimulateApp, SigtermStopsCleanlyWithCompleteOutputs) {
   EXPECT_TRUE(fs::exists(out / "scene.toml"));
   fs::remove_all(dir);
 }
+
+TEST(SimulateApp, BinghamChannelRunsThroughTheRheologyEffect) {
+  // The demo channel with a Bingham fluid (yield stress 20 Pa): an unyielded plug forms in the
+  // middle, whose cells the series counts (tau_capped > 0), and the run stays finite.
+  const auto dir = tmpdir("bingham");
+  fs::create_directories(dir);
+  std::ifstream in(fs::path(DEBRIS_SOURCE_DIR) / "data/scenes/demo_inclined_channel.toml");
+  std::string text((std::istreambuf_iterator<char>(in)), {});
+  text.replace(text.find("end = 4.0"), 9, "end = 0.2");
+  text.replace(text.find("fluid = true"), 12, "fluid = true\nrheology = \"bingham\"");
+  text += "\n[rheology]\nyield_stress = 20.0\nplastic_viscosity = 1.0\n";
+  std::ofstream(dir / "bingham.toml") << text;
+  const auto out = dir / "out";
+  ASSERT_EQ(run("--scene " + (dir / "bingham.toml").string() + " --out " + out.string() + " --no-plots"), 0);
+  const auto capped = io::read_column((out / "series.h5").string(), "tau_capped");
+  EXPECT_GT(capped.back(), 0.0);
+  const auto err = io::read_column((out / "series.h5").string(), "mass_error");
+  EXPECT_LT(std::fabs(err.back()), 1e-12);
+  fs::remove_all(dir);
+}
