@@ -71,7 +71,8 @@ TEST(Packing, SameSeedSamePacking) {
   const auto m = mats();
   auto run = [&](std::uint64_t seed) {
     dem::PackingSpec s = spec_for(2, seed);
-    s.max_time = 0.02;
+    s.max_time = 0.004;  // a few hundred steps: enough to touch, collide and rebuild lists
+    s.check_every = 100;
     return dem::pack_release_box(m, s);
   };
   const dem::PackingResult a = run(5), b = run(5), c = run(6);
