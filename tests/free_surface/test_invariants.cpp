@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <memory>
 
 #include "lbm/free_surface/free_surface_solver.hpp"
 
@@ -61,3 +62,30 @@ TEST(FreeSurfaceInvariants, SloshingBoxDoubleNormalRule) { run_sloshing<double>(
 TEST(FreeSurfaceInvariants, SloshingBoxDoubleBGK) { run_sloshing<double>(fs::Reconstruction::gas_links, CollisionModel::bgk, 1e-12); }
 // Float populations: mass is still summed in double, exchange terms are exact differences of floats.
 TEST(FreeSurfaceInvariants, SloshingBoxFloat) { run_sloshing<float>(fs::Reconstruction::gas_links, CollisionModel::trt, 1e-10); }
+
+// Gas costs nothing: the same collapse in a tank with twice the gas volume (taller) visits exactly
+// the same cells and rows in every step (the timing side of this is apps/bench_free_surface).
+TEST(FreeSurfaceCost, DoubledGasVolumeVisitsTheSameCells) {
+  const int N = 8;
+  auto make = [&](int nz) {
+    FreeSurfaceParams p;
+    p.tau = 0.52;
+    p.gravity = {0.0, 0.0, -1e-4};
+    auto s = std::make_unique<FreeSurfaceSolver<double>>(Geometry(Grid(5 * N, 2, nz), {false, true, false}, {0, 1, 2, 2, 2, 3}), p);
+    s->initialize([&](int x, int, int z, double& f, double& rho, std::array<double, 3>& u) {
+      f = (x <= N && z <= 2 * N) ? 1.0 : 0.0;
+      rho = 1.0;
+      u = {0.0, 0.0, 0.0};
+    });
+    return s;
+  };
+  auto base = make(20), tall = make(37);  // gas 5a*2.5a - 2a^2 = 10.5 a^2 -> 21 a^2
+  for (int k = 0; k < 300; ++k) {
+    base->step();
+    tall->step();
+    ASSERT_EQ(base->active_cells(), tall->active_cells()) << "step " << k;
+    ASSERT_EQ(base->visited_rows(), tall->visited_rows()) << "step " << k;
+  }
+  EXPECT_GT(base->active_cells(), 0u);
+  EXPECT_LT(double(base->active_cells()), 0.5 * 5 * N * 2 * 37);  // far fewer than the tall box's cells
+}
