@@ -103,7 +103,21 @@ Scene parse_scene(const SceneReader& reader) {
     s.fluid.viscosity = fl.number("viscosity", positive, "Pa s");
     s.fluid.initial_velocity = fl.vec3_or("initial_velocity", {0, 0, 0}, {-1e3, 1e3}, "m/s");
     s.fluid.lid_velocity = fl.vec3_or("lid_velocity", {0, 0, 0}, {-1e3, 1e3}, "m/s");
+    for (const Table& b : fl.array_of_tables("liquid")) {
+      if (!s.effects.free_surface) fl.fail("liquid", "liquid boxes need effects.free_surface = true");
+      const auto lo = b.vec3("min", {}, "m"), hi = b.vec3("max", {}, "m");
+      for (int d = 0; d < 3; ++d)
+        if (!(hi[d] > lo[d])) b.fail("max", "must exceed min along every axis");
+      b.finish();
+      s.fluid.liquid.push_back({lo, hi});
+    }
+    if (s.effects.free_surface && s.fluid.liquid.empty())
+      fl.fail("liquid", "missing: a free-surface scene needs at least one [[fluid.liquid]] box (min, max in m)");
     fl.finish();
+    if (auto t = root.optional_table("free_surface")) {
+      if (!s.effects.free_surface) root.fail("free_surface", "given, but effects.free_surface = false");
+      s.free_surface = parse_free_surface(*t);
+    }
     s.rheology = read_rheology(root.optional_table("rheology"), root.optional_table("turbulence"), s.effects.rheology,
                                s.effects.turbulence);
   } else if (root.has("fluid")) {

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "coupling/scene_reader.hpp"
+#include "coupling/scene_free_surface.hpp"
 #include "coupling/scene_rheology.hpp"
 
 namespace scene {
@@ -45,6 +46,9 @@ struct Fluid {
   double viscosity = 1e-3;             // Pa s (dynamic)
   std::array<double, 3> initial_velocity{0, 0, 0};  // m/s
   std::array<double, 3> lid_velocity{0, 0, 0};      // m/s, velocity of the z_max wall (Couette)
+  // With the free surface: the boxes that hold liquid at t = 0 ([[fluid.liquid]] min/max, m);
+  // the rest of the domain is gas.
+  std::vector<std::array<std::array<double, 3>, 2>> liquid;
   double kinematic_viscosity() const { return viscosity / density; }
 };
 
@@ -100,6 +104,7 @@ struct Scene {
   Collision collision;
   Effects effects;
   RheologySI rheology;                 // [rheology] and [turbulence], SI (coupling/scene_rheology.hpp)
+  FreeSurfaceOptions free_surface;     // [free_surface] (coupling/scene_free_surface.hpp)
   Channel channel;
   ParticleSet particles;
   Output output;

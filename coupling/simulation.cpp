@@ -1,10 +1,13 @@
 #include "coupling/simulation.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
 #include "coupling/dem_setup.hpp"
 #include "lbm/fluid_solver.hpp"
+#include "lbm/free_surface/free_surface_solver.hpp"
+#include "lbm/rheology/smagorinsky.hpp"
 
 namespace coupling {
 
@@ -107,9 +110,82 @@ struct Simulation::FluidRunT final : Simulation::FluidRun {
   }
 };
 
+// The free-surface fluid (lbm/free_surface/): only liquid and interface cells are counted and
+// checked; gas costs nothing. Relax is the Newtonian or the Smagorinsky provider.
+template <class T, class Relax>
+struct FreeSurfaceRunT final : Simulation::FluidRun {
+  lbm::FreeSurfaceSolver<T, Relax> solver;
+  double rho_ref;
+  int walls;
+  FreeSurfaceRunT(lbm::Geometry g, const lbm::FreeSurfaceParams& p, Relax r, double rho, int nwalls)
+      : solver(std::move(g), p, r), rho_ref(rho), walls(nwalls) {}
+  void step() override { solver.step(); }
+  long steps() const override { return solver.steps_done(); }
+  std::size_t cells() const override { return solver.active_cells(); }
+  std::size_t memory() const override { return solver.grid().cells() * (2 * 19 * sizeof(T) + 24); }
+  double mass() const override { return solver.total_mass(); }
+  lbm::RheologyStats rheology() const override { return {}; }
+
+  void fill(Record& r, const lbm::UnitConverter& uc, int nwalls) const override {
+    double ke = 0, ux = 0, umax = 0, front = 0;
+    std::size_t n = 0, bad = 0;
+    std::array<int, 3> where{0, 0, 0};
+    solver.for_each_active([&](std::size_t c, int x, int y, int z) {
+      const double rho = solver.density(c);
+      const auto u = solver.velocity(c);
+      const double s2 = u[0] * u[0] + u[1] * u[1] + u[2] * u[2];
+      if (!std::isfinite(rho) || !std::isfinite(s2) || rho <= 0 || s2 > 0.3 * 0.3) {
+        if (!bad++) where = {x, y, z};
+        return;
+      }
+      const double eps = std::clamp(solver.fill(c), 0.0, 1.0);
+      ke += 0.5 * rho * eps * s2;
+      ux += u[0];
+      umax = std::max(umax, std::sqrt(s2));
+      if (eps >= 0.5) front = std::max(front, double(x) - 0.5);
+      ++n;
+    });
+    if (bad) {
+      std::ostringstream o;
+      o << "watchdog: step " << solver.steps_done() << ": " << bad << " liquid/interface cells non-finite, non-positive density "
+        << "or lattice speed > 0.3; first at cell (" << where[0] << "," << where[1] << "," << where[2]
+        << "). Likely cause: the flow is faster than time.max_velocity assumed, or under-resolved shear "
+           "(effects.turbulence = \"smagorinsky\")";
+      throw WatchdogError(o.str());
+    }
+    const double dv = uc.dx() * uc.dx() * uc.dx();
+    r.kinetic_energy = ke * rho_ref * dv * std::pow(uc.dx() / uc.dt(), 2);
+    r.mean_velocity_x = n ? uc.velocity_to_si(ux / double(n)) : 0.0;
+    r.max_speed = uc.velocity_to_si(umax);
+    r.front_x_liquid = uc.length_to_si(front);
+    r.wall_forces.resize(nwalls);
+    for (int w = 0; w < nwalls && w < solver.geometry().wall_count(); ++w) {
+      const auto f = solver.wall_force(w);
+      r.wall_forces[w] = {uc.force_to_si(f[0]), uc.force_to_si(f[1]), uc.force_to_si(f[2])};
+    }
+  }
+
+  Profile profile(const lbm::UnitConverter& uc) const override {
+    const lbm::Grid& g = solver.grid();
+    std::vector<double> sum(g.nz, 0.0);
+    std::vector<int> cnt(g.nz, 0);
+    solver.for_each_active([&](std::size_t c, int, int, int z) {
+      sum[z - 1] += solver.velocity(c)[0];
+      ++cnt[z - 1];
+    });
+    Profile p;
+    for (int z = 1; z <= g.nz; ++z) {
+      p.z.push_back(uc.length_to_si(z - 0.5));
+      p.u_x.push_back(cnt[z - 1] ? uc.velocity_to_si(sum[z - 1] / cnt[z - 1]) : 0.0);
+    }
+    return p;
+  }
+};
+
 Simulation::Simulation(const scene::Scene& s) : scene_(s) {
   const auto& e = s.effects;
-  if (e.free_surface) unavailable(s, "effects.free_surface", "free_surface = true");
+  if (e.free_surface && e.rheology != "newtonian")
+    unavailable(s, "effects.rheology", "rheology = \"" + e.rheology + "\" with the free surface");
   if (e.fluid && e.particles) unavailable(s, "effects.particles", "particles = true together with the fluid (PSM coupling)");
 
   scene::check_size(s, 16e9);  // before anything is allocated
@@ -158,7 +234,12 @@ Simulation::Simulation(const scene::Scene& s) : scene_(s) {
   p.magic = s.collision.magic;
   p.tau = stability_.tau;
   p.gravity = units_->acceleration_to_lattice(s.domain.gravity_vector());
-  if (e.rheology != "newtonian" || s.rheology.smagorinsky) p.rheology = scene::to_lattice(s.rheology, *units_, s.file);
+  if (e.rheology != "newtonian") {
+    p.rheology = scene::to_lattice(s.rheology, *units_, s.file);
+  } else if (s.rheology.smagorinsky) {  // Newtonian + LES: the molecular viscosity comes from tau
+    p.rheology.smagorinsky = true;
+    p.rheology.smagorinsky_constant = s.rheology.smagorinsky_constant;
+  }
   const std::array<double, 3> u0{units_->velocity_to_lattice(s.fluid.initial_velocity[0]),
                                  units_->velocity_to_lattice(s.fluid.initial_velocity[1]),
                                  units_->velocity_to_lattice(s.fluid.initial_velocity[2])};
@@ -169,7 +250,40 @@ Simulation::Simulation(const scene::Scene& s) : scene_(s) {
                                       units_->velocity_to_lattice(s.fluid.lid_velocity[1]),
                                       units_->velocity_to_lattice(s.fluid.lid_velocity[2])});
   };
-  if (s.collision.precision == "float") {
+  if (e.free_surface) {
+    lbm::FreeSurfaceParams fp;
+    fp.model = model;
+    fp.magic = s.collision.magic;
+    fp.tau = stability_.tau;
+    fp.gravity = p.gravity;
+    fp.reconstruction = s.free_surface.reconstruction;
+    fp.hysteresis = s.free_surface.hysteresis;
+    fp.isolated_fill = s.free_surface.isolated_fill;
+    const double dx = s.domain.dx;
+    auto liquid_init = [&](int x, int y, int z, double& fill, double& rho, std::array<double, 3>& u) {
+      const double c[3] = {(x - 0.5) * dx, (y - 0.5) * dx, (z - 0.5) * dx};
+      fill = 0.0;
+      for (const auto& b : s.fluid.liquid)
+        if (c[0] > b[0][0] && c[0] < b[1][0] && c[1] > b[0][1] && c[1] < b[1][1] && c[2] > b[0][2] && c[2] < b[1][2]) fill = 1.0;
+      rho = 1.0;
+      u = fill > 0 ? u0 : std::array<double, 3>{0.0, 0.0, 0.0};
+    };
+    const int nw = int(wall_names_.size());
+    auto make = [&](auto tag, auto relax) {
+      using T = decltype(tag);
+      auto run = std::make_unique<FreeSurfaceRunT<T, decltype(relax)>>(std::move(geo), fp, relax, s.fluid.density, nw);
+      run->solver.initialize(liquid_init);
+      fluid_ = std::move(run);
+    };
+    const double cs = s.rheology.smagorinsky_constant;
+    if (s.collision.precision == "float") {
+      if (s.rheology.smagorinsky) make(float{}, lbm::make_smagorinsky<float>(fp.tau, cs));
+      else make(float{}, lbm::ConstantOmega<float>{float(1.0 / fp.tau)});
+    } else {
+      if (s.rheology.smagorinsky) make(double{}, lbm::make_smagorinsky<double>(fp.tau, cs));
+      else make(double{}, lbm::ConstantOmega<double>{1.0 / fp.tau});
+    }
+  } else if (s.collision.precision == "float") {
     auto run = std::make_unique<FluidRunT<float>>(std::move(geo), p, s.fluid.density);
     init(run);
     fluid_ = std::move(run);

@@ -38,6 +38,7 @@ struct Record {
   double particles = 0, broken = 0;
   double broken_volume = 0, solid_volume = 0;  // m^3
   double front_x = 0;                    // m, largest particle x (the granular front)
+  double front_x_liquid = 0;             // m, free surface: farthest cell centre with fill >= 1/2
 };
 
 struct ParticleFrame {                   // one snapshot of the particles, SI
@@ -70,11 +71,11 @@ class Simulation {
 
   void step();
   Record record() const;                 // also runs the watchdog (throws WatchdogError)
+  struct FluidRun;                       // the fluid solver behind a plain interface (one call per step)
   Profile profile() const;
   ParticleFrame particle_frame() const;
 
  private:
-  struct FluidRun;
   template <class T>
   struct FluidRunT;
   scene::Scene scene_;

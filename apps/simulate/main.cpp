@@ -60,6 +60,7 @@ int main(int argc, char** argv) {
   for (const auto& w : sim->wall_names())
     for (const char* ax : {"x", "y", "z"}) cols.push_back({"force_" + w + "_" + ax, "N", "fluid force on wall " + w});
   if (sim->has_fluid()) {
+    cols.push_back({"front_x_liquid", "m", "free surface: farthest cell with fill >= 1/2"});
     cols.push_back({"tau_capped", "1", "cells at the viscosity cap (unyielded) in the last step"});
     cols.push_back({"tau_clamped", "1", "cells whose tau was clamped to the collision model's range"});
   }
@@ -82,7 +83,7 @@ int main(int argc, char** argv) {
       const auto r = sim->record();
       std::vector<double> row = {r.time, r.kinetic_energy, r.mean_velocity_x, r.max_speed, r.mass_error, progress.elapsed()};
       for (const auto& f : r.wall_forces) row.insert(row.end(), f.begin(), f.end());
-      if (sim->has_fluid()) row.insert(row.end(), {r.tau_capped, r.tau_clamped});
+      if (sim->has_fluid()) row.insert(row.end(), {r.front_x_liquid, r.tau_capped, r.tau_clamped});
       if (sim->has_particles()) {
         row.insert(row.end(), {r.kinetic_energy_solid, r.particles, r.broken_volume, r.solid_volume, r.front_x});
         for (const auto& f : r.solid_wall_forces) row.insert(row.end(), f.begin(), f.end());
