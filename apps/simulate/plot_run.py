@@ -64,7 +64,7 @@ def main(out):
         ax[1].plot(t, f["max_speed"][:], label="max |u|")
         ax[1].set(xlabel="t [s]", ylabel="velocity [m/s]")
         ax[1].legend()
-        for name in ("bed", "lid"):
+        for name in ("bed", "lid", "barrier"):
             key = f"force_{name}_x"
             if key in f:
                 ax[2].plot(t, f[key][:], label=f"{name}, x")
