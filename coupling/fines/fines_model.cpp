@@ -28,8 +28,12 @@ FinesModel::FinesModel(const lbm::Geometry& geometry, const std::vector<lbm::Spa
 }
 
 void FinesModel::add_broken(double volume, const dem::Vec3& x) {
-  if (p_.mode == Mode::off || !(volume > 0.0)) return;
+  if (!(volume > 0.0)) return;
   broken_ += volume;
+  if (p_.mode == Mode::off) {  // not simulated: only counted (a scalar), never reaches the fluid
+    pending_ += volume;
+    return;
+  }
   if (p_.mode == Mode::transport) {
     pending_events_.push_back({volume, x});
     pending_ += volume;
@@ -79,7 +83,7 @@ void FinesModel::deposit_pending() {
 }
 
 double FinesModel::fines_volume() const {
-  if (p_.mode == Mode::off) return 0.0;
+  if (p_.mode == Mode::off) return pending_;
   double s = 0.0;
   for (const auto& sp : spans_)
     for (std::uint32_t k = 0; k < sp.length; ++k) s += vf_[sp.start + k];

@@ -12,14 +12,21 @@
 //   sum_s B_s f_i^eq(rho, u_s) = w_i [B drho + rho (3 c.BU + 4.5 c c : BUU - 1.5 tr BUU)]
 // needs only the moments BU = (B/E) EU, BUU = (B/E) EUU.
 //
-// Body force: the cell receives F = (1 - E) F_provider (the fluid inside the particle carries no
-// weight: buoyancy then comes out of the pressure field, docs/psm.md).
+// Body force: every cell, covered or not, receives the full force F of the provider (the fluid that
+// fills the particle is in hydrostatic balance like any other: no spurious flux through particles),
+// and the force F eps_s on the fluid displaced by contribution s is handed to s (buoyancy: with
+// gravity, -rho_f V g). A (1 - E)-weighted force instead leaves the interior fluid's pressure
+// gradient unbalanced; the solid term then resets its momentum every step, but the pulled
+// populations carry a steady mass flux ~ rho g/2 up through the particle that returns around it
+// and drags it down: -5 to -7% on buoyancy at d = 8-12 (measured; docs/psm.md).
 // Momentum: sum_i c_i Omega^s_i = rho u_s - rho u + F (with rho u = j + F/2), and the Guo source,
 // weighted by (1 - B) like the fluid collision, gives (1 - B) F; so the cell's momentum changes by
 //   F + sum_s B_s rho (u_s - u)
-// in the collision: exactly F plus what the solid contributions give. The momentum the fluid gives
-// contribution s is  sum_cells B_s rho (u - u_s) = eps_s (m - q u_s), with the kernel's outputs
-// q = (B/E) rho, m = (B/E) rho u. Mass: sum_i Omega^s_i = 0, sum_i S_i = 0.
+// in the collision: exactly F plus what the solid contributions give. The fluid gives contribution
+// s the momentum sum_cells B_s rho (u - u_s) = eps_s (m - q u_s), with the kernel's outputs
+// q = (B/E) rho, m = (B/E) rho u; the coupling adds -eps_s F (fb per slot). Fluid + particles then
+// receive sum_cells (1 - E) F from the body force, as if it acted on the real fluid only.
+// Mass: sum_i Omega^s_i = 0, sum_i S_i = 0.
 #include <cstddef>
 
 #include <omp.h>
@@ -42,7 +49,7 @@ struct CellSolid {
 
 // The PSM collision of one cell, callable from any kernel (the plain core's PSM pass, and the
 // free-surface kernel). `s` holds the pulled (pre-collision) shifted populations, `seq` the shifted
-// equilibrium at (rho, u), `F` the force already weighted by (1 - E), `omega` = 1/tau+ of this cell.
+// equilibrium at (rho, u), `F` the cell's body-force density, `omega` = 1/tau+ of this cell.
 // Writes the post-collision populations to `out` and returns beta = B/E (0 when E = 0).
 template <class T, class Col>
 inline T collide_cell(const T* s, const T* seq, T drho, T rho, const T* u, const T* F, T omega, const Col& col,
@@ -95,8 +102,10 @@ void stream_collide_psm(const Grid& g, const Populations<T>& src, Populations<T>
   for (int a = 0; a < 6; ++a) EUU[a] = cov.EUU[a].data();
   double* q = cov.q.data();
   double* m[3] = {cov.m[0].data(), cov.m[1].data(), cov.m[2].data()};
+  double* fb[3] = {cov.fb[0].data(), cov.fb[1].data(), cov.fb[2].data()};
 #pragma omp parallel if (cov.slots > 2048)
   {
+    // thread-private copies (as in lbm::stream_collide: lets the compiler keep them in registers)
     const Collision col_t = col;
     const Relax relax_t = relax;
     const Force force_t = force;
@@ -108,25 +117,37 @@ void stream_collide_psm(const Grid& g, const Populations<T>& src, Populations<T>
       in[i] = src[i];
       out[i] = dst[i];
     }
-#pragma omp for schedule(dynamic, 8)
+#pragma omp for schedule(static)
     for (std::size_t sp = 0; sp < nspans; ++sp) {
       const std::size_t base = spans[sp].start;
       const std::size_t n = spans[sp].length;
       const std::size_t slot0 = spans[sp].slot;
+      const T* row_in[Q];
+      T* row_out[Q];
+      for (int i = 0; i < Q; ++i) {
+        row_in[i] = in[i] + (std::ptrdiff_t(base) + pull[i]);
+        row_out[i] = out[i] + base;
+      }
+      const double* rE = E + slot0;
+      const double* rEU[3] = {EU[0] + slot0, EU[1] + slot0, EU[2] + slot0};
+      const double* rEUU[6];
+      for (int a = 0; a < 6; ++a) rEUU[a] = EUU[a] + slot0;
+      double* rq = q + slot0;
+      double* rm[3] = {m[0] + slot0, m[1] + slot0, m[2] + slot0};
+      double* rfb[3] = {fb[0] + slot0, fb[1] + slot0, fb[2] + slot0};
+#pragma GCC ivdep
       for (std::size_t k = 0; k < n; ++k) {
-        const std::size_t cell = base + k, slot = slot0 + k;
+        const std::size_t cell = base + k;
         T s[Q], seq[Q], j[3], u[3], F[3], drho, post[Q];
 #pragma GCC unroll 19
-        for (int i = 0; i < Q; ++i) s[i] = in[i][std::ptrdiff_t(cell) + pull[i]];
+        for (int i = 0; i < Q; ++i) s[i] = row_in[i][k];
         moments(s, drho, j);
         const T rho = T(1) + drho;
         CellSolid<T> sol;
-        sol.E = T(E[slot]);
-        for (int a = 0; a < 3; ++a) sol.EU[a] = T(EU[a][slot]);
-        for (int a = 0; a < 6; ++a) sol.EUU[a] = T(EUU[a][slot]);
+        sol.E = T(rE[k]);
+        for (int a = 0; a < 3; ++a) sol.EU[a] = T(rEU[a][k]);
+        for (int a = 0; a < 6; ++a) sol.EUU[a] = T(rEUU[a][k]);
         force_t(cell, rho, F);
-        const T wf = T(1) - sol.E;  // no weight on the fluid inside the solid
-        F[0] *= wf; F[1] *= wf; F[2] *= wf;
         const T inv_rho = T(1) / rho;
         u[0] = (j[0] + T(0.5) * F[0]) * inv_rho;
         u[1] = (j[1] + T(0.5) * F[1]) * inv_rho;
@@ -135,11 +156,14 @@ void stream_collide_psm(const Grid& g, const Populations<T>& src, Populations<T>
         const T omega = relax_t(cell, s, seq, rho, u, F);
         const T beta = collide_cell(s, seq, drho, rho, u, F, omega, col_t, sol, post);
 #pragma GCC unroll 19
-        for (int i = 0; i < Q; ++i) out[i][cell] = post[i];
-        q[slot] = double(beta * rho);
-        m[0][slot] = double(beta * rho * u[0]);
-        m[1][slot] = double(beta * rho * u[1]);
-        m[2][slot] = double(beta * rho * u[2]);
+        for (int i = 0; i < Q; ++i) row_out[i][k] = post[i];
+        rq[k] = double(beta * rho);
+        rm[0][k] = double(beta * rho * u[0]);
+        rm[1][k] = double(beta * rho * u[1]);
+        rm[2][k] = double(beta * rho * u[2]);
+        rfb[0][k] = double(F[0]);
+        rfb[1][k] = double(F[1]);
+        rfb[2][k] = double(F[2]);
       }
     }
   }

@@ -1,1 +1,126 @@
+// Fines: Eq. 1-3 at v = 0.5, and the total fines volume (in particles + in cells) constant to
+// round-off in every mode while particles break.
 #include <gtest/gtest.h>
+
+#include <map>
+
+#include "coupling/fines/fines_model.hpp"
+#include "psm_fixture.hpp"
+
+using namespace psmtest;
+using coupling::fines::FinesModel;
+using coupling::fines::FinesParams;
+using coupling::fines::Mode;
+
+namespace {
+
+// Records what the fines model pushes to the fluid.
+struct MockFluid {
+  std::map<std::size_t, double> rho, mult;
+  bool has_rheology_fields() const { return true; }
+  void set_fluid_density(std::size_t c, double r) { rho[c] = r; }
+  void set_viscosity_multiplier(std::size_t c, double m) { mult[c] = m; }
+  double population(int i, std::size_t) const { return lbm::d3q19::w[i]; }
+};
+
+}  // namespace
+
+TEST(PsmFines, CellAtHalfGetsEquations2And3) {
+  const lbm::Geometry geo = box(8, 8, 8, {true, true, true});
+  const lbm::UnitConverter units(1e-2, 1e-3, 1000.0);
+  FinesParams p;
+  p.mode = Mode::seed;
+  p.rho_ff = 1000.0;
+  p.rho_s = 2000.0;
+  p.seed_block = 1;  // the region is exactly the covered cell
+  FinesModel fm(geo, geo.fluid_spans(), units, p);
+  // one covered cell with no solid left in it (E = 0): V_fluid = dx^3
+  lbm::psm::SolidCoverage cov;
+  const std::size_t cell = geo.grid().index(3, 4, 5);
+  cov.covered.push_back({cell, 1, 0});
+  cov.resize(1);
+  cov.E[0] = 0.0;
+  fm.add_broken(std::pow(units.dx(), 3), {0, 0, 0});  // V_fines = V_fluid -> v = 0.5
+  MockFluid mf;
+  fm.update(cov, mf);
+  const double v = 0.5;
+  EXPECT_NEAR(fm.fraction(cell), v, 1e-14);
+  EXPECT_NEAR(mf.rho.at(cell), (2000.0 * v + 1000.0 * (1 - v)) / 1000.0, 1e-14);  // Eq. 2: 1500 kg/m^3
+  const double mu_ratio = 1.0 + 2.5 * v + 10.05 * v * v + 0.00273 * std::exp(16.6 * v);   // Eq. 3
+  EXPECT_NEAR(mf.mult.at(cell), mu_ratio, 1e-12);
+  EXPECT_NEAR(mu_ratio, 4.7625 + 0.00273 * std::exp(8.3), 1e-12);  // = 15.748 (hand value)
+  std::printf("[fines] v = 0.5: rho_f = %.1f kg/m^3, mu_f/mu_ff = %.4f\n", mf.rho.at(cell) * 1000.0, mf.mult.at(cell));
+}
+
+namespace {
+
+// Particles break one by one while the fluid moves; returns the worst relative drift of
+// (fines in the fluid + volume of the unbroken particles).
+double conservation(Mode mode) {
+  const int n = 24;
+  const lbm::UnitConverter units(1e-3, 1e-4, 1000.0);
+  lbm::FluidParams fp;
+  fp.tau = 0.8;
+  fp.rheology.per_cell_fields = true;
+  lbm::FluidSolver<double> fluid(box(n, n, n, {true, true, true}), fp);
+  fluid.initialize([](int x, int y, int z, double& rho, std::array<double, 3>& u) {
+    rho = 1.0;
+    u = {0.04 * std::sin(2 * pi * z / 24.0), 0.03 * std::cos(2 * pi * x / 24.0), 0.02 * std::sin(2 * pi * y / 24.0)};
+  });
+  coupling::psm::PsmCoupler psm(fluid.geometry(), fluid.fluid_spans(), units, {});
+  fluid.attach_coverage(&psm.coverage());
+  FinesParams p;
+  p.mode = mode;
+  p.seed_block = 4;
+  FinesModel fm(fluid.geometry(), fluid.fluid_spans(), units, p);
+  dem::Particles P;
+  const double R = units.length_to_si(2.6);
+  for (int k = 0; k < 6; ++k)
+    P.add({at(units, 4.0 + 3.1 * k, 6.0 + 2.3 * k, 12.0 + (k % 2) * 5.0), R, 0, true}, 2000.0, std::uint64_t(k));
+  auto solid = [&] {
+    double v = 0.0;
+    for (std::size_t i = 0; i < P.size(); ++i) v += P.volume(i);
+    return v;
+  };
+  const double total0 = solid() + fm.fines_volume();
+  double worst = 0.0;
+  std::size_t max_cells = 0;
+  for (int s = 0; s < 240; ++s) {
+    psm.build(P);
+    fluid.step();
+    if (s % 40 == 20 && P.size() > 0) {  // break the first particle
+      fm.add_broken(P.volume(0), P.x[0]);
+      std::vector<std::uint8_t> keep(P.size(), 1);
+      keep[0] = 0;
+      P.compact(keep);
+    }
+    fm.update(psm.coverage(), fluid);
+    worst = std::max(worst, std::abs(solid() + fm.fines_volume() - total0) / total0);
+    max_cells = std::max(max_cells, fm.stats().cells);
+  }
+  fluid.attach_coverage(nullptr);
+  const auto st = fm.stats();
+  std::printf("[fines] mode %d: %zu particles left, fines in cells %.4e m^3 (%zu cells, mean v %.3f, max v %.3f), "
+              "pending %.2e, worst relative drift %.2e\n",
+              int(mode), P.size(), st.in_cells, st.cells, st.mean_v, st.max_v, st.pending, worst);
+  if (mode != Mode::off) EXPECT_GT(max_cells, 0u);  // fines did reach cells during the run
+  EXPECT_EQ(P.size(), 0u);  // every particle broke
+  return worst;
+}
+
+}  // namespace
+
+TEST(PsmFines, VolumeConservedSeed) { EXPECT_LT(conservation(Mode::seed), 1e-13); }
+TEST(PsmFines, VolumeConservedTransport) { EXPECT_LT(conservation(Mode::transport), 1e-13); }
+TEST(PsmFines, VolumeConservedOff) { EXPECT_LT(conservation(Mode::off), 1e-13); }
+TEST(PsmFines, OffTouchesNoCell) {
+  const lbm::Geometry geo = box(8, 8, 8, {true, true, true});
+  FinesModel fm(geo, geo.fluid_spans(), lbm::UnitConverter(1e-3, 1e-4, 1000.0), {});
+  fm.add_broken(1.0, {0, 0, 0});
+  lbm::psm::SolidCoverage cov;
+  MockFluid mf;
+  fm.update(cov, mf);
+  EXPECT_TRUE(mf.rho.empty() && mf.mult.empty());  // off: the fluid never changes
+  EXPECT_EQ(fm.fines_volume(), 1.0);               // but the broken volume is still accounted for
+  EXPECT_EQ(fm.stats().cells, 0u);
+}

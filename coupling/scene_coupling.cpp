@@ -1,0 +1,41 @@
+#include "coupling/scene_coupling.hpp"
+
+namespace scene {
+
+CouplingSI read_coupling(const std::optional<Table>& coupling, const std::optional<Table>& fines,
+                         const std::string& fines_mode) {
+  CouplingSI s;
+  if (coupling) {
+    s.subcells = int(coupling->integer_or("subcells", 5, 1, 16));
+    s.dem_substeps = int(coupling->integer_or("dem_substeps", 0, 0, 100000));
+    s.dem_dt_max = coupling->number_or("dem_dt_max", 0.0, {.min = 0.0, .min_inclusive = false}, "s");
+    coupling->finish();
+  }
+  if (fines_mode != "off" && fines_mode != "seed" && fines_mode != "transport")
+    throw SceneError("effects.fines: value \"" + fines_mode + "\" is not one of off, seed, transport");
+  s.fines = fines_mode;
+  if (fines) {
+    if (fines_mode == "off") fines->fail("density", "the [fines] table is given but effects.fines = \"off\"; remove it or choose seed/transport");
+    s.fines_density = fines->number_or("density", 0.0, {.min = 0.0, .min_inclusive = false}, "kg/m^3");
+    if (fines_mode == "seed") s.seed_block = int(fines->integer_or("seed_block", 4, 1, 64));
+    else if (fines->has("seed_block")) fines->fail("seed_block", "is a key of fines = \"seed\" only (here \"" + fines_mode + "\")");
+    fines->finish();
+  }
+  return s;
+}
+
+coupling::CouplingParams coupling_params(const CouplingSI& s, double rho_fluid, double rho_breakable) {
+  coupling::CouplingParams p;
+  p.psm.subcells = s.subcells;
+  p.dem_substeps = s.dem_substeps;
+  p.dem_dt_max = s.dem_dt_max;
+  p.fines.mode = s.fines == "seed" ? coupling::fines::Mode::seed
+                 : s.fines == "transport" ? coupling::fines::Mode::transport
+                                          : coupling::fines::Mode::off;
+  p.fines.rho_ff = rho_fluid;
+  p.fines.rho_s = s.fines_density > 0.0 ? s.fines_density : rho_breakable;
+  p.fines.seed_block = s.seed_block;
+  return p;
+}
+
+}  // namespace scene

@@ -1,0 +1,42 @@
+#pragma once
+// Scene keys of the fluid-particle coupling and of the fines exchange (DESIGN 7, 8; issue 6),
+// read through the validated reader (coupling/scene_reader.hpp). The effects themselves are the
+// lead's keys: effects.particles (with effects.fluid: coupling on), effects.fines.
+//
+//   [coupling]   subcells      integer in [1, 16], default 5   sub-cells per axis in a boundary cell
+//                dem_substeps  integer in [0, 100000], default 0: DEM steps per fluid step, 0 = from
+//                              the two time steps (ceil(dt_fluid / dt_dem_max))
+//                dem_dt_max    number > 0 [s], optional: caps the DEM step (default: the DEM's own
+//                              Rayleigh/Hertz limit)
+//   [fines]      (only with effects.fines = "seed" | "transport"; an error otherwise)
+//                density       number > 0 [kg/m^3], default: the breakable material's density
+//                              (rho_s of Eq. 2)
+//                seed_block    integer in [1, 64], default 4 (seed only): side, in lattice cells, of
+//                              the coarse blocks whose fluid cells "contain particles" (docs/fines.md)
+#include <optional>
+#include <string>
+
+#include "coupling/coupled_step.hpp"
+#include "coupling/scene_reader.hpp"
+
+namespace scene {
+
+struct CouplingSI {
+  int subcells = 5;
+  int dem_substeps = 0;
+  double dem_dt_max = 0.0;  // s, 0 = DEM limit
+  std::string fines = "off";
+  double fines_density = 0.0;  // kg/m^3, 0 = the breakable material's
+  int seed_block = 4;
+};
+
+// `fines_mode` is effects.fines (validated by the lead's loader; re-checked here). Calls finish()
+// on both tables. Throws SceneError naming the key, the value and what is accepted.
+CouplingSI read_coupling(const std::optional<Table>& coupling, const std::optional<Table>& fines,
+                         const std::string& fines_mode);
+
+// Lattice/driver parameters from the SI keys. `rho_fluid` [kg/m^3] is the scene fluid's density,
+// `rho_breakable` the breakable material's (used when [fines] density is not given).
+coupling::CouplingParams coupling_params(const CouplingSI& s, double rho_fluid, double rho_breakable);
+
+}  // namespace scene

@@ -1,0 +1,49 @@
+// Scene keys of the coupling and fines (coupling/scene_coupling.hpp): defaults, values, errors.
+#include <gtest/gtest.h>
+
+#include "coupling/scene_coupling.hpp"
+
+using scene::SceneReader;
+
+TEST(PsmScene, DefaultsValuesAndErrors) {
+  {
+    const auto r = SceneReader::from_string("[coupling]\nsubcells = 4\ndem_substeps = 12\n[fines]\nseed_block = 6\n");
+    const auto s = scene::read_coupling(r.root().optional_table("coupling"), r.root().optional_table("fines"), "seed");
+    EXPECT_EQ(s.subcells, 4);
+    EXPECT_EQ(s.dem_substeps, 12);
+    EXPECT_EQ(s.seed_block, 6);
+    const auto p = scene::coupling_params(s, 1000.0, 2000.0);
+    EXPECT_EQ(p.fines.mode, coupling::fines::Mode::seed);
+    EXPECT_EQ(p.fines.rho_s, 2000.0);
+  }
+  {
+    const auto r = SceneReader::from_string("");
+    const auto s = scene::read_coupling(std::nullopt, std::nullopt, "off");
+    EXPECT_EQ(s.subcells, 5);
+    EXPECT_EQ(s.dem_substeps, 0);
+    (void)r;
+  }
+  auto fails = [](const std::string& toml, const std::string& mode, const std::string& what) {
+    const auto r = SceneReader::from_string(toml);
+    try {
+      scene::read_coupling(r.root().optional_table("coupling"), r.root().optional_table("fines"), mode);
+    } catch (const scene::SceneError& e) {
+      EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
+      return;
+    }
+    ADD_FAILURE() << "accepted: " << toml;
+  };
+  fails("[coupling]\nsubcells = 0\n", "off", "subcells");
+  fails("[coupling]\nsubsteps = 3\n", "off", "substeps");          // unknown key
+  fails("[fines]\ndensity = 2000.0\n", "off", "fines");            // table without the effect
+  fails("[fines]\nseed_block = 3\n", "transport", "seed_block");   // seed-only key
+  fails("[fines]\ndensity = -1.0\n", "seed", "density");
+}
+
+// Sub-cycling: n from the two time steps, or fixed by the scene.
+TEST(PsmScene, SubstepsFromTheTwoTimeSteps) {
+  EXPECT_EQ(coupling::dem_substeps(5e-6, 5e-7, 0), 10);   // the paper's Table 1 pair
+  EXPECT_EQ(coupling::dem_substeps(5e-6, 4.9e-7, 0), 11);
+  EXPECT_EQ(coupling::dem_substeps(5e-6, 1e-5, 0), 1);
+  EXPECT_EQ(coupling::dem_substeps(5e-6, 5e-7, 3), 3);
+}
