@@ -16,6 +16,7 @@
 //   lbm::SmagorinskyOmega<double> les{mu0, 3 * Cs * Cs, tau_min, tau_max, {}, {}};
 //   double omega = les(cell, s, seq, rho, u, F);   // = 1 / tau_eff
 // or lbm::make_smagorinsky<T>(tau0, Cs, tau_min, tau_max).
+#include <algorithm>
 #include <cstddef>
 #include <cmath>
 
@@ -40,10 +41,10 @@ struct SmagorinskyOmega {
 
   inline T operator()(std::size_t cell, const T* s, const T* seq, T rho, const T* u, const T* F) const {
     const T b = rheology::strain_rate_times_tau(s, seq, rho, u, F);
-    T tau = tau_of(b, cells(cell));
-    std::uint8_t st = rheology::kYielded;
-    if (tau > tau_max) { tau = tau_max; st = rheology::kClampedHigh; }
-    if (tau < tau_min) { tau = tau_min; st = rheology::kClampedLow; }
+    const T t = tau_of(b, cells(cell));
+    // branch-free clamp (selects), so the cell loop stays vectorised
+    const T tau = std::min(std::max(t, tau_min), tau_max);
+    const std::uint8_t st = t > tau_max ? rheology::kClampedHigh : (t < tau_min ? rheology::kClampedLow : rheology::kYielded);
     flags(cell, st);
     return T(1) / tau;
   }

@@ -69,6 +69,7 @@ TEST(SimulateApp, DryGranularCollapseLoadsTheBarrierOnlyAfterArrival) {
   auto sub = [&](const std::string& a, const std::string& b) { text.replace(text.find(a), a.size(), b); };
   sub("n_unbreakable = 3000", "n_unbreakable = 400");
   sub("end = 2.0", "end = 2.5");
+  sub("data/materials/table1.toml", std::string(DEBRIS_SOURCE_DIR) + "/data/materials/table1.toml");
   std::ofstream(dir / "mini.toml") << text;
   const auto out = dir / "out";
   ASSERT_EQ(run("--scene " + (dir / "mini.toml").string() + " --out " + out.string() + " --no-plots"), 0);
