@@ -4,7 +4,7 @@
 // (lbm/psm/solid_coverage.hpp). DESIGN 7.1.
 //
 // Per covered cell, with the cell's own tau (from the same relaxation provider as the plain core,
-// so rheology and LES apply), B = E x/((1 - E) + x), x = tau - 1/2, B_s = B eps_s/E:
+// so rheology and LES apply), B = E (default) or B = E x/((1 - E) + x), x = tau - 1/2 (NT), B_s = B eps_s/E:
 //   f_i <- f_i + (1 - B) [Omega^fluid_i + S_i] + sum_s B_s Omega^s_i,
 //   Omega^s_i = f_ibar - f_ibar^eq(rho, u) + f_i^eq(rho, u_s) - f_i          (NT 1998, eq. 9)
 // where Omega^fluid + S is the scene's collision (BGK/TRT with Guo forcing S_i) and u the
@@ -53,14 +53,14 @@ struct CellSolid {
 // Writes the post-collision populations to `out` and returns beta = B/E (0 when E = 0).
 template <class T, class Col>
 inline T collide_cell(const T* s, const T* seq, T drho, T rho, const T* u, const T* F, T omega, const Col& col,
-                      const CellSolid<T>& sol, T* out) {
+                      const CellSolid<T>& sol, T* out, bool nt_weighting = false) {
   using namespace d3q19;
   T sf[Q];
 #pragma GCC unroll 19
   for (int i = 0; i < Q; ++i) sf[i] = s[i];
   col.collide(sf, seq, omega, u, F);  // fluid part: Omega^fluid + S
   const T x = T(1) / omega - T(0.5);
-  const T B = sol.E * x / ((T(1) - sol.E) + x);
+  const T B = nt_weighting ? sol.E * x / ((T(1) - sol.E) + x) : sol.E;  // see Weighting (solid_coverage.hpp)
   const T beta = sol.E > T(0) ? B / sol.E : T(0);
   const T bu[3] = {beta * sol.EU[0], beta * sol.EU[1], beta * sol.EU[2]};
   const T buu[6] = {beta * sol.EUU[0], beta * sol.EUU[1], beta * sol.EUU[2],
@@ -103,8 +103,10 @@ void stream_collide_psm(const Grid& g, const Populations<T>& src, Populations<T>
   double* q = cov.q.data();
   double* m[3] = {cov.m[0].data(), cov.m[1].data(), cov.m[2].data()};
   double* fb[3] = {cov.fb[0].data(), cov.fb[1].data(), cov.fb[2].data()};
+  const bool nt_weighting = cov.weighting == Weighting::noble_torczynski;
 #pragma omp parallel if (cov.slots > 2048)
   {
+    const bool nt = nt_weighting;
     // thread-private copies (as in lbm::stream_collide: lets the compiler keep them in registers)
     const Collision col_t = col;
     const Relax relax_t = relax;
@@ -154,7 +156,7 @@ void stream_collide_psm(const Grid& g, const Populations<T>& src, Populations<T>
         u[2] = (j[2] + T(0.5) * F[2]) * inv_rho;
         equilibrium_shifted(drho, rho, u, seq);
         const T omega = relax_t(cell, s, seq, rho, u, F);
-        const T beta = collide_cell(s, seq, drho, rho, u, F, omega, col_t, sol, post);
+        const T beta = collide_cell(s, seq, drho, rho, u, F, omega, col_t, sol, post, nt);
 #pragma GCC unroll 19
         for (int i = 0; i < Q; ++i) row_out[i][k] = post[i];
         rq[k] = double(beta * rho);

@@ -30,7 +30,15 @@ struct CoveredSpan {
   std::uint32_t slot;   // slot of the first cell; the span's cells have consecutive slots
 };
 
+// How the solid fraction E of a cell weights the solid collision (DESIGN 7.1):
+//  solid_fraction:   B = E (Rettinger & Ruede 2022 found it the more accurate choice);
+//  noble_torczynski: B = E (tau - 1/2) / ((1 - E) + (tau - 1/2))  (Noble & Torczynski 1998, eq. 8).
+// Measured here (tests/psm/test_drag.cpp, TRT, tau = 1): Zick & Homsy K within +1.7% at d = 12 and
+// -2.1 / -8.8% at d = 8 with B = E, against -5 to -11% (d = 12) and -13 to -23% (d = 8) with NT.
+enum class Weighting { solid_fraction, noble_torczynski };
+
 struct SolidCoverage {
+  Weighting weighting = Weighting::solid_fraction;
   std::vector<Span> uncovered;        // work list of the plain kernel
   std::vector<CoveredSpan> covered;   // work list of the PSM kernel
   std::size_t slots = 0;              // number of covered cells

@@ -91,9 +91,10 @@ double tau_env() {
 }  // namespace
 
 // The CTest set: d ~ 12 at three solid fractions (5%) and d ~ 8 (10%).
-// DISABLED: fails its tolerance (NT weighting at tau = 1 under-predicts K by 5-11% at d ~ 12, 12-23%
-// at d ~ 8; docs/psm.md). Run with --gtest_also_run_disabled_tests.
-TEST(PsmDrag, DISABLED_ZickHomsySimpleCubic) {
+// With B = E (lbm/psm/solid_coverage.hpp, Weighting) it passes: +1.7, +1.0, +0.0% at d ~ 12 and
+// -2.1, -8.8% at d ~ 8; the Noble-Torczynski weighting under-predicts K by 5-11% (d ~ 12) and
+// 12-23% (d ~ 8) at tau = 1 and fails (docs/psm.md).
+TEST(PsmDrag, ZickHomsySimpleCubic) {
   const auto ref = zick_homsy();
   ASSERT_GE(ref.size(), 5u);
   struct Case { double phi; int L; double tol; };
@@ -120,8 +121,8 @@ TEST(PsmDrag, DISABLED_ZickHomsySimpleCubic) {
 
 // Single sphere, dilute periodic array: Stokes drag with Hasimoto's (1959) periodic correction,
 // K = 1 / (1 - 1.7601 phi^(1/3) + phi - 1.5593 phi^2) (Sangani & Acrivos 1982 expansion, SC).
-// DISABLED: -7.3% at d = 8 (tolerance 5%), same cause as above.
-TEST(PsmDrag, DISABLED_SingleSphereStokesHasimoto) {
+// B = E: -0.7% at d = 8 (NT weighting: -7.3%).
+TEST(PsmDrag, SingleSphereStokesHasimoto) {
 #ifdef DEBRIS_PSM_LONG
   const int L = 48;
   const double d = 12.0;

@@ -1,5 +1,6 @@
 // Moving spheres: a neutrally buoyant sphere stays put; a heavy sphere reaches the Schiller-Naumann
 // terminal velocity. Both run the full coupled step (coverage -> PSM fluid -> forces -> DEM).
+#include <cmath>
 #include <gtest/gtest.h>
 
 #include "psm_fixture.hpp"
@@ -39,11 +40,17 @@ Settle settle(double s, int W, int H, double d, double tau, double g_lb, int ste
     if (k >= steps - avg) um += dem->particles().v[0].z / avg;
   }
   const double nu = (tau - 0.5) / 3.0;
-  // Schiller-Naumann: (s - 1) V g = 1/2 U^2 A C_D, C_D = 24/Re (1 + 0.15 Re^0.687), solved for U
+  // Schiller-Naumann: (s - 1) V g = 1/2 U^2 A C_D K, C_D = 24/Re (1 + 0.15 Re^0.687), solved for U.
+  // K: the box is periodic in x and y, a (dilute) simple-cubic array of settling spheres with a
+  // return flow; its drag is raised by Hasimoto's (1959) factor K = 1/(1 - 1.7601 phi^(1/3) + phi
+  // - 1.5593 phi^2) (exact for Stokes flow; applied to the whole drag, an upper bound of the
+  // hindrance at Re ~ 1-10, where the wake weakens the interaction). phi = V / (W W H).
+  const double phi = M_PI / 6.0 * d * d * d / (double(W) * W * H);
+  const double K = 1.0 / (1.0 - 1.7601 * std::cbrt(phi) + phi - 1.5593 * phi * phi);
   double U = 1e-3;
   for (int it = 0; it < 200; ++it) {
     const double re = U * d / nu;
-    const double cd = 24.0 / re * (1.0 + 0.15 * std::pow(re, 0.687));
+    const double cd = K * 24.0 / re * (1.0 + 0.15 * std::pow(re, 0.687));
     U = std::sqrt((s - 1.0) * g_lb * (2.0 * d / 3.0) * 2.0 / cd);
   }
   return {-units.velocity_to_lattice(um), U, U * d / nu, norm(dem->particles().x[0] - x0) / units.length_to_si(d)};
