@@ -188,9 +188,12 @@ Scene parse_scene(const SceneReader& reader) {
   if (auto o = root.optional_table("output")) {
     s.output.interval = o->number_or("interval", 0.0, non_negative, "s");
     s.output.profile = o->boolean_or("profile", true);
+    s.output.frames = o->boolean_or("frames", true);
+    s.output.frame_interval = o->number_or("frame_interval", 0.0, non_negative, "s");
     o->finish();
   }
   if (s.output.interval == 0.0) s.output.interval = s.time.end / 100.0;
+  if (s.output.frame_interval == 0.0) s.output.frame_interval = s.time.end / 10.0;
   root.finish();
   return s;
 }

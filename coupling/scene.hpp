@@ -94,6 +94,8 @@ struct ParticleSet {
 struct Output {
   double interval = 0;                 // s between records; 0: 100 records per run
   bool profile = true;                 // write the final velocity profile along z
+  bool frames = true;                  // OpenVDB frames of the free surface (liquid + interface voxels)
+  double frame_interval = 0;           // s between frames; 0: 10 per run
 };
 
 struct Scene {

@@ -33,6 +33,7 @@ struct Simulation::FluidRun {
   virtual lbm::RheologyStats rheology() const = 0;
   virtual void fill(Record& r, const lbm::UnitConverter& uc, int walls) const = 0;
   virtual Profile profile(const lbm::UnitConverter& uc) const = 0;
+  virtual FluidFrame frame(const lbm::UnitConverter&) const { return {}; }
 };
 
 template <class T>
@@ -163,6 +164,20 @@ struct FreeSurfaceRunT final : Simulation::FluidRun {
       const auto f = solver.wall_force(w);
       r.wall_forces[w] = {uc.force_to_si(f[0]), uc.force_to_si(f[1]), uc.force_to_si(f[2])};
     }
+  }
+
+  FluidFrame frame(const lbm::UnitConverter& uc) const override {
+    FluidFrame f;
+    f.dx = uc.dx();
+    f.origin = {0.5 * uc.dx(), 0.5 * uc.dx(), 0.5 * uc.dx()};  // centre of cell 1; walls at 0
+    solver.for_each_active([&](std::size_t c, int x, int y, int z) {
+      f.ijk.push_back({x - 1, y - 1, z - 1});
+      f.fill.push_back(float(std::clamp(solver.fill(c), 0.0, 1.0)));
+      const auto u = solver.velocity(c);
+      f.velocity.push_back({float(uc.velocity_to_si(u[0])), float(uc.velocity_to_si(u[1])), float(uc.velocity_to_si(u[2]))});
+      f.density.push_back(float(uc.density_to_si(solver.density(c))));
+    });
+    return f;
   }
 
   Profile profile(const lbm::UnitConverter& uc) const override {
@@ -346,6 +361,8 @@ Record Simulation::record() const {
 }
 
 Profile Simulation::profile() const { return fluid_ ? fluid_->profile(*units_) : Profile{}; }
+
+FluidFrame Simulation::fluid_frame() const { return has_free_surface() ? fluid_->frame(*units_) : FluidFrame{}; }
 
 ParticleFrame Simulation::particle_frame() const {
   ParticleFrame f;

@@ -45,6 +45,15 @@ struct ParticleFrame {                   // one snapshot of the particles, SI
   std::vector<double> x, y, z, radius, vx, vy, vz, type;  // type: 0 unbreakable, 1 breakable
 };
 
+// Liquid and interface cells of a free-surface run, SI, voxel (i,j,k) centred at origin + dx (i,j,k).
+struct FluidFrame {
+  double dx = 0;
+  std::array<double, 3> origin{};
+  std::vector<std::array<int, 3>> ijk;
+  std::vector<float> fill, density;            // -, kg/m^3
+  std::vector<std::array<float, 3>> velocity;  // m/s
+};
+
 struct Profile {
   std::vector<double> z, u_x;            // m, m/s: u_x averaged over x and y at each z
 };
@@ -74,6 +83,8 @@ class Simulation {
   struct FluidRun;                       // the fluid solver behind a plain interface (one call per step)
   Profile profile() const;
   ParticleFrame particle_frame() const;
+  bool has_free_surface() const { return scene_.effects.free_surface && fluid_; }
+  FluidFrame fluid_frame() const;        // empty unless has_free_surface()
 
  private:
   template <class T>

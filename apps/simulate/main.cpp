@@ -6,6 +6,7 @@
 
 #include <csignal>
 #include <cstdio>
+#include <filesystem>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
@@ -14,6 +15,7 @@
 #include "coupling/simulation.hpp"
 #include "io/output_dir.hpp"
 #include "io/time_series.hpp"
+#include "io/vdb_frames.hpp"
 #include "lbm/units.hpp"
 
 namespace {
@@ -112,9 +114,34 @@ int main(int argc, char** argv) {
                                   {{"time", std::to_string(sim->time())}, {"types", "0 unbreakable, 1 breakable"}});
       next_frame += frame_dt;
     };
+    int vdb_no = 0;
+    double next_vdb = 0.0;
+    auto write_vdb = [&] {
+      if (!sim->has_free_surface() || !sc.output.frames || sim->time() + 1e-12 < next_vdb) return;
+      const auto ff = sim->fluid_frame();
+      io::VdbFrame v;
+      v.voxel_size = ff.dx;
+      v.origin = ff.origin;
+      v.voxels = ff.ijk;
+      v.time = sim->time();
+      v.add_scalar("fill", ff.fill);
+      v.add_scalar("density", ff.density, "kg/m^3");
+      v.add_vector("velocity", ff.velocity, "m/s");
+      v.metadata.push_back({"scene", sc.name});
+      std::filesystem::create_directories(out + "/frames");
+      char name[64];
+      std::snprintf(name, sizeof name, "/frames/fluid_%04d.vdb", vdb_no++);
+      try {
+        io::write_vdb_frame(out + name, v);
+      } catch (const io::VdbError& e) {
+        throw io::IoError(e.what());
+      }
+      next_vdb += sc.output.frame_interval;
+    };
     try {
       write_record();
       write_frame();
+      write_vdb();
       std::signal(SIGINT, on_signal);
       std::signal(SIGTERM, on_signal);
       while (sim->steps_done() < sim->total_steps()) {
@@ -131,6 +158,7 @@ int main(int argc, char** argv) {
         sim->step();
         if (sim->steps_done() % every == 0 || sim->steps_done() == sim->total_steps()) write_record();
         write_frame();
+        write_vdb();
       }
     } catch (const coupling::WatchdogError& e) {
       progress.finish();

@@ -8,6 +8,7 @@
 #include <fstream>
 
 #include "io/time_series.hpp"
+#include "io/vdb_frames.hpp"
 
 namespace fs = std::filesystem;
 
@@ -151,5 +152,29 @@ TEST(SimulateApp, BinghamChannelRunsThroughTheRheologyEffect) {
   EXPECT_GT(capped.back(), 0.0);
   const auto err = io::read_column((out / "series.h5").string(), "mass_error");
   EXPECT_LT(std::fabs(err.back()), 1e-12);
+  fs::remove_all(dir);
+}
+
+TEST(SimulateApp, FreeSurfaceRunWritesVdbFramesThatReadBack) {
+  const auto dir = tmpdir("water");
+  fs::create_directories(dir);
+  std::ifstream in(fs::path(DEBRIS_SOURCE_DIR) / "data/scenes/water_dam_break_channel.toml");
+  std::string text((std::istreambuf_iterator<char>(in)), {});
+  text.replace(text.find("end = 1.5"), 9, "end = 0.2");
+  std::ofstream(dir / "water.toml") << text;
+  const auto out = dir / "out";
+  ASSERT_EQ(run("--scene " + (dir / "water.toml").string() + " --out " + out.string() + " --no-plots"), 0);
+  const auto h5 = (out / "series.h5").string();
+  for (double e : io::read_column(h5, "mass_error")) EXPECT_LT(std::fabs(e), 1e-12);  // mass to round-off
+  const auto front = io::read_column(h5, "front_x_liquid");
+  EXPECT_GT(front.back(), front.front() + 0.05);  // the water has started down the slope
+  // 0.5 x 0.4 x 0.4 m of water at dx = 2 cm: 25 x 20 x 20 = 10000 liquid cells at t = 0.
+  const auto f0 = io::read_vdb_frame((out / "frames/fluid_0000.vdb").string());
+  EXPECT_EQ(f0.voxels.size(), 10000u);
+  ASSERT_FALSE(f0.scalars.empty());
+  for (const auto& g : f0.scalars)
+    if (g.name == "fill")
+      for (float v : g.values) EXPECT_TRUE(v >= 0.0f && v <= 1.0f);
+  EXPECT_TRUE(fs::exists(out / "frames/fluid_0001.vdb"));
   fs::remove_all(dir);
 }
