@@ -98,6 +98,12 @@ struct Output {
   double frame_interval = 0;           // s between frames; 0: 10 per run
 };
 
+// Run-time checks at every record (issue 9): a tripped one stops the run with where and why.
+struct Watchdog {
+  double max_mass_drift = 1e-8;        // relative change of the fluid mass
+  double max_clamped_share = 0.1;      // share of fluid cells whose tau was clamped
+};
+
 struct Scene {
   std::string file, name, description;
   Domain domain;
@@ -110,6 +116,7 @@ struct Scene {
   Channel channel;
   ParticleSet particles;
   Output output;
+  Watchdog watchdog;
   std::array<int, 3> cells() const;    // lattice cells along x, y, z
 };
 

@@ -335,6 +335,17 @@ Record Simulation::record() const {
     const auto rs = fluid_->rheology();
     r.tau_capped = double(rs.capped);
     r.tau_clamped = double(rs.clamped());
+    std::ostringstream o;
+    if (!(std::fabs(r.mass_error) <= scene_.watchdog.max_mass_drift))
+      o << "watchdog: t = " << r.time << " s (step " << steps_done() << "): the fluid mass drifted by " << r.mass_error
+        << " (relative), beyond watchdog.max_mass_drift = " << scene_.watchdog.max_mass_drift
+        << ". Likely cause: a leak through the boundaries or an instability starting (check max_speed in the series)";
+    else if (rs.cells > 0 && r.tau_clamped > scene_.watchdog.max_clamped_share * double(rs.cells))
+      o << "watchdog: t = " << r.time << " s (step " << steps_done() << "): tau was clamped in " << r.tau_clamped << " of "
+        << rs.cells << " cells, more than watchdog.max_clamped_share = " << scene_.watchdog.max_clamped_share
+        << ". Likely cause: the rheology asks for viscosities the lattice cannot hold at this dt and dx "
+           "(raise rheology.tau_max, lower the viscosity cap, or refine dt)";
+    if (!o.str().empty()) throw WatchdogError(o.str());
   }
   if (dem_) {
     const auto& P = dem_->particles();

@@ -178,3 +178,40 @@ TEST(SimulateApp, FreeSurfaceRunWritesVdbFramesThatReadBack) {
   EXPECT_TRUE(fs::exists(out / "frames/fluid_0001.vdb"));
   fs::remove_all(dir);
 }
+
+TEST(SimulateApp, WatchdogsStopTheRunWithWhereAndWhy) {
+  const auto dir = tmpdir("watchdog");
+  fs::create_directories(dir);
+  std::ifstream in(fs::path(DEBRIS_SOURCE_DIR) / "data/scenes/demo_inclined_channel.toml");
+  const std::string base((std::istreambuf_iterator<char>(in)), {});
+  auto run_logged = [&](const std::string& text, const std::string& name) {
+    std::ofstream(dir / (name + ".toml")) << text;
+    const std::string cmd = std::string(SIMULATE_EXE) + " --scene " + (dir / (name + ".toml")).string() + " --out " +
+                            (dir / name).string() + " --no-plots > " + (dir / (name + ".log")).string() + " 2>&1";
+    const int st = std::system(cmd.c_str());
+    std::ifstream log(dir / (name + ".log"));
+    return std::make_pair(WIFEXITED(st) ? WEXITSTATUS(st) : -1, std::string((std::istreambuf_iterator<char>(log)), {}));
+  };
+  // Mass drift: a bound below round-off trips on the first records.
+  auto [st1, log1] = run_logged(base + "\n[watchdog]\nmax_mass_drift = 1e-18\n", "drift");
+  EXPECT_EQ(st1, 3) << log1;
+  EXPECT_NE(log1.find("mass drifted"), std::string::npos) << log1;
+  EXPECT_NE(log1.find("step"), std::string::npos) << log1;
+  // Tau clamp share: a Bingham fluid whose sheared cells want tau below a raised tau_min.
+  std::string bing = base;
+  bing.replace(bing.find("fluid = true"), 12, "fluid = true\nrheology = \"bingham\"");
+  bing.replace(bing.find("end = 4.0"), 9, "end = 0.3");
+  bing += "\n[rheology]\nyield_stress = 20.0\nplastic_viscosity = 1.0\ntau_min = 0.9\n[watchdog]\nmax_clamped_share = 0.05\n";
+  auto [st2, log2] = run_logged(bing, "clamp");
+  EXPECT_EQ(st2, 3) << log2;
+  EXPECT_NE(log2.find("tau was clamped"), std::string::npos) << log2;
+  // Speed limit: a fluid far faster than the scene expected.
+  std::string fast = base;
+  fast.replace(fast.find("max_velocity = 0.7"), 18, "max_velocity = 0.05");
+  fast.replace(fast.find("lattice_velocity = 0.05"), 23, "lattice_velocity = 0.03");
+  auto [st3, log3] = run_logged(fast, "fast");
+  EXPECT_EQ(st3, 3) << log3;
+  EXPECT_NE(log3.find("lattice speed > 0.3"), std::string::npos) << log3;
+  EXPECT_NE(log3.find("cell ("), std::string::npos) << log3;
+  fs::remove_all(dir);
+}
