@@ -1,4 +1,4 @@
-// Hard case: a Bingham dam break on the free surface stops where the yield stress balances gravity.
+// Hard case: Bingham and Herschel-Bulkley dam breaks on the free surface stop where the yield stress balances gravity.
 // Thin-span 2D column (width a, height 2a) against the back wall of a tank, on a horizontal bed.
 // Shallow-layer yield-stress statics (Liu & Mei 1989; Coussot 1997): a deposit at rest with a free
 // end at x = L has rho g h dh/dx = -tau0, h(x) = sqrt(2 tau0 (L - x) / (rho g)); its area
@@ -48,36 +48,49 @@ double run_until_stopped(Solver& s, int a, long max_steps, long* steps) {
   return last;
 }
 
-}  // namespace
-
-TEST(HardCases, BinghamDamBreakStopsWhereYieldStressBalancesGravity) {
+// Runs the slump with a yield-stress law and with the same law without yield stress; returns
+// nothing, asserts the runout against the statics (which depend on tau0 only, not on n or K).
+template <class Law>
+void slump(const char* name, const Law& law, const Law& no_yield, double tau0, double tau_p) {
   const int a = 16, nx = 120, nz = 40;
-  const double g = 1e-4, tau0 = 2.4e-4, tau_p = 0.6;
-  const double mu_p = (tau_p - 0.5) / 3.0;
+  const double g = 1e-4;
   FreeSurfaceParams p;
   p.model = CollisionModel::trt;
   p.tau = tau_p;
   p.gravity = {0.0, 0.0, -g};
   const Geometry geo(Grid(nx, 2, nz), {false, true, false}, {0, 1, 2, 2, 3, 4});
-  using Law = rheology::Bingham<double>;
-  const RheologyOmega<double, Law, false> relax{Law{tau0, mu_p, 100.0 * mu_p}, 0.0, tau_p - 0.5 - 0.099, 1e3, {}, {}};
-  FreeSurfaceSolver<double, RheologyOmega<double, Law, false>> s(geo, p, relax);
+  using Relax = RheologyOmega<double, Law, false>;
+  FreeSurfaceSolver<double, Relax> s(geo, p, Relax{law, 0.0, 1e-3, 1e3, {}, {}});
   long steps = 0;
   const double L = run_until_stopped(s, a, 60000, &steps);
   const double A = double(a) * 2 * a;
   const double L_theory = std::pow(3.0 * A / (2.0 * std::sqrt(2.0 * tau0 / g)), 2.0 / 3.0);
-  std::printf("[bingham slump] runout %.1f cells after %ld steps, shallow-layer statics %.1f cells (%+.1f%%)\n", L, steps,
+  std::printf("[%s slump] runout %.1f cells after %ld steps, shallow-layer statics %.1f cells (%+.1f%%)\n", name, L, steps,
               L_theory, 100.0 * (L / L_theory - 1.0));
   EXPECT_LT(steps, 60000) << "the front never stopped";
   EXPECT_NEAR(L / L_theory, 1.0, 0.20);
   const auto inv = s.invariants();
   EXPECT_TRUE(inv.finite);
   EXPECT_EQ(inv.liquid_touching_gas, 0u);
-
   // The same column without a yield stress runs to the far wall.
-  const RheologyOmega<double, Law, false> newt{Law{0.0, mu_p, 100.0 * mu_p}, 0.0, tau_p - 0.5 - 0.099, 1e3, {}, {}};
-  FreeSurfaceSolver<double, RheologyOmega<double, Law, false>> w(geo, p, newt);
+  FreeSurfaceSolver<double, Relax> w(geo, p, Relax{no_yield, 0.0, 1e-3, 1e3, {}, {}});
   long wsteps = 0;
   const double Lw = run_until_stopped(w, a, 12000, &wsteps);
-  EXPECT_GT(Lw, 1.5 * L_theory) << "Newtonian runout " << Lw;
+  EXPECT_GT(Lw, 1.5 * L_theory) << "runout without yield stress " << Lw;
+}
+
+}  // namespace
+
+TEST(HardCases, BinghamDamBreakStopsWhereYieldStressBalancesGravity) {
+  const double tau0 = 2.4e-4, tau_p = 0.6, mu_p = (tau_p - 0.5) / 3.0;
+  using Law = rheology::Bingham<double>;
+  slump("Bingham", Law{tau0, mu_p, 100.0 * mu_p}, Law{0.0, mu_p, 100.0 * mu_p}, tau0, tau_p);
+}
+
+TEST(HardCases, HerschelBulkleyDamBreakStopsWhereYieldStressBalancesGravity) {
+  // n = 0.6; K gives the plastic viscosity of the Bingham case at a shear rate of 3e-3 per step.
+  const double tau0 = 2.4e-4, tau_p = 0.6, mu_p = (tau_p - 0.5) / 3.0, n = 0.6;
+  const double K = mu_p * std::pow(3e-3, 1.0 - n);
+  using Law = rheology::HerschelBulkley<double>;
+  slump("Herschel-Bulkley", Law{tau0, K, n, 100.0 * mu_p}, Law{0.0, K, n, 100.0 * mu_p}, tau0, tau_p);
 }
