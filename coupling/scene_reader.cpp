@@ -218,14 +218,10 @@ void Table::finish() const {
     if (!doc_->used.count(full(key))) unknown.push_back(key);
   }
   if (unknown.empty()) return;
-  std::string known_hint;
-  fail(unknown.front(), "unknown key" + std::string(unknown.size() > 1 ? " (also unknown: " : "") +
-                            [&] {
-                              std::string s;
-                              for (std::size_t i = 1; i < unknown.size(); ++i) s += (i > 1 ? ", " : "") + unknown[i];
-                              return s;
-                            }() +
-                            (unknown.size() > 1 ? ")" : "") + "; check the spelling against docs/scene_schema.md");
+  std::string also;
+  for (std::size_t i = 1; i < unknown.size(); ++i) also += (i > 1 ? ", " : "") + unknown[i];
+  fail(unknown.front(), "unknown key" + (also.empty() ? std::string() : " (also unknown: " + also + ")") +
+                            "; check the spelling against docs/scene_schema.md");
 }
 
 SceneReader SceneReader::from_string(const std::string& text, const std::string& name) {
