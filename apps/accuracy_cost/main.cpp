@@ -97,6 +97,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   const Mode mode = full ? Mode::full : Mode::quick;
+  fix_malloc_threshold();
   int failures = 0;
   for (const auto& s : chosen) {
     try {

@@ -1,5 +1,6 @@
 #include "run_meter.hpp"
 
+#include <malloc.h>
 #include <omp.h>
 
 #include <cstdlib>
@@ -27,7 +28,10 @@ double load_average() {
 
 }  // namespace
 
+void fix_malloc_threshold() { mallopt(M_MMAP_THRESHOLD, 256 * 1024); }
+
 RunMeter::RunMeter() {
+  malloc_trim(0);                                 // what earlier runs freed goes back to the system
   std::ofstream("/proc/self/clear_refs") << "5";  // resets VmHWM to the current RSS
   rss_before_ = status_bytes("VmRSS");
   start_ = std::chrono::steady_clock::now();

@@ -1,6 +1,7 @@
 #pragma once
 // Measures one setting: wall time (steady clock), peak resident memory (Linux VmHWM, reset through
 // /proc/self/clear_refs before the run: proc(5)), OpenMP threads, cores and the load average.
+#include <algorithm>
 #include <chrono>
 
 #include "study_table.hpp"
@@ -31,6 +32,37 @@ class ThreadsFor {
  private:
   int saved_;
 };
+
+// Runs `run` (a deterministic setting) once, and again while the runs so far took less than
+// kRepeatBudget seconds, at most kMaxRepeats times; returns the last result with the cost of the
+// fastest run (on a shared machine the minimum is the least disturbed measurement) and the largest
+// memory reading.
+constexpr double kRepeatBudget = 2.0;
+constexpr int kMaxRepeats = 3;
+template <class F>
+auto measure(F&& run, Cost& cost) {
+  RunMeter first;
+  auto result = run();
+  cost = first.stop();
+  double total = cost.wall_s;
+  while (cost.repeats < kMaxRepeats && total < kRepeatBudget) {
+    RunMeter again;
+    result = run();
+    const Cost c = again.stop();
+    total += c.wall_s;
+    ++cost.repeats;
+    cost.memory_bytes = std::max(cost.memory_bytes, c.memory_bytes);
+    if (c.wall_s < cost.wall_s) {
+      cost.wall_s = c.wall_s;
+      cost.load_1min = c.load_1min;
+    }
+  }
+  return result;
+}
+
+// Large blocks are mapped and unmapped by malloc whatever their history (fixed mmap threshold), so
+// a run's arrays return to the system when it ends and the next run's peak memory is its own.
+void fix_malloc_threshold();
 
 // One line describing the machine, for the report: cores, threads, CPU model, load averages.
 std::string machine_description();

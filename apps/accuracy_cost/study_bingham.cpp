@@ -28,9 +28,7 @@ struct BinghamChannel {
   }
 };
 
-Row run_channel(const BinghamChannel& c) {
-  const ThreadsFor threads(c.H);  // a 1 x 1 x H column: one thread
-  RunMeter meter;
+Row channel_row(const BinghamChannel& c) {
   lbm::FluidParams p;
   p.model = lbm::CollisionModel::trt;
   p.tau = 0.8;  // initial populations only; the Bingham provider sets tau per cell
@@ -62,7 +60,6 @@ Row run_channel(const BinghamChannel& c) {
     emax = std::fmax(emax, std::fabs(u_at(z) - ua));
   }
   Row r;
-  r.cost = meter.stop();
   r.setting = "H=" + std::to_string(c.H);
   r.group = "Bn=" + fmt(2.0 * c.y0_over_h);
   r.set("cells_across", c.H);
@@ -72,6 +69,14 @@ Row run_channel(const BinghamChannel& c) {
   r.set("err_max_rel", emax / kPlugVelocity);
   r.set("unyielded_cells", double(s.rheology_stats().capped));
   r.set("clamped_cells", double(s.rheology_stats().clamped()));
+  return r;
+}
+
+Row run_channel(const BinghamChannel& c) {
+  const ThreadsFor threads(c.H);  // a 1 x 1 x H column: one thread
+  Cost cost;
+  Row r = measure([&] { return channel_row(c); }, cost);
+  r.cost = cost;
   return r;
 }
 

@@ -42,10 +42,8 @@ Run run_case(const DamBreakCase& c, const lbm::fs::DamBreakSetup& setup, const s
              const std::string& group) {
   const double box = setup.cells_per_a * setup.cells_per_a * (setup.length / setup.a) * (setup.height / setup.a);
   const ThreadsFor threads(box * setup.span_cells);
-  RunMeter meter;
-  const auto r = lbm::fs::run_dam_break(setup);
   Run out;
-  out.row.cost = meter.stop();
+  const auto r = measure([&] { return lbm::fs::run_dam_break(setup); }, out.row.cost);
   out.row.setting = label;
   out.row.group = group;
   Curve height;

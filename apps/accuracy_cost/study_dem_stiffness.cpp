@@ -81,11 +81,9 @@ StudyResult study_dem_stiffness(Mode mode) {
                  {{"err_peak_force", "peak barrier force vs stiffest"}, {"err_runout", "runout vs stiffest"}}, {}, ""};
   std::vector<Collapse> runs;
   for (double s : scales) {
-    RunMeter meter;
-    runs.push_back(run_collapse(s, n, end));
-    const Collapse& c = runs.back();
     Row r;
-    r.cost = meter.stop();
+    runs.push_back(measure([&] { return run_collapse(s, n, end); }, r.cost));
+    const Collapse& c = runs.back();
     r.setting = "E=70GPa x " + fmt(s);
     r.group = "Young's modulus scale";
     r.set("young_scale", s);

@@ -106,10 +106,8 @@ StudyResult study_drag(Mode mode) {
       const int L = std::max(4, int(std::lround(target / std::cbrt(6.0 * phi / kPi))));
       const double d = L * std::cbrt(6.0 * phi / kPi);
       const ThreadsFor threads(double(L) * L * L);
-      RunMeter meter;
-      const DragRun dr = steady_drag(L, phi);
       Row r;
-      r.cost = meter.stop();
+      const DragRun dr = measure([&] { return steady_drag(L, phi); }, r.cost);
       r.setting = "d=" + fmt(d, 3) + " phi=" + fmt(phi);
       r.group = "phi=" + fmt(phi);
       r.set("phi", phi);

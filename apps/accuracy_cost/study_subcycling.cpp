@@ -98,10 +98,8 @@ StudyResult study_subcycling(Mode mode) {
   std::vector<Impact> runs;
   for (int n : ns) {
     const ThreadsFor threads(double(kW) * kW * kH);
-    RunMeter meter;
-    runs.push_back(settle_onto_bed(n));
     Row r;
-    r.cost = meter.stop();
+    runs.push_back(measure([&] { return settle_onto_bed(n); }, r.cost));
     r.setting = "n_sub=" + std::to_string(n);
     r.group = "DEM sub-steps";
     r.set("dem_substeps", n);

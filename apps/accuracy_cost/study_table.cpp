@@ -40,11 +40,11 @@ void write_csv(const StudyResult& s, const std::string& path) {
   if (!out) throw std::runtime_error("cannot write " + path);
   out << "setting,group";
   for (const auto& c : cols) out << ',' << c;
-  out << ",wall_s,memory_bytes,threads,cores,load_1min\n";
+  out << ",wall_s,repeats,memory_bytes,threads,cores,load_1min\n";
   for (const auto& r : s.rows) {
     out << csv_text(r.setting) << ',' << csv_text(r.group);
     for (const auto& c : cols) out << ',' << csv_number(r.get(c));
-    out << ',' << csv_number(r.cost.wall_s) << ',' << csv_number(r.cost.memory_bytes) << ',' << r.cost.threads << ','
+    out << ',' << csv_number(r.cost.wall_s) << ',' << r.cost.repeats << ',' << csv_number(r.cost.memory_bytes) << ',' << r.cost.threads << ','
         << r.cost.cores << ',' << csv_number(r.cost.load_1min) << '\n';
   }
   if (!out) throw std::runtime_error("write failed: " + path);

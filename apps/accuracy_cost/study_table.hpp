@@ -15,7 +15,9 @@ enum class Mode { quick, full };
 
 // Cost of one run, measured by RunMeter (run_meter.hpp).
 struct Cost {
-  double wall_s = 0;            // steady clock around the whole setting (set-up included)
+  double wall_s = 0;            // steady clock around the whole setting (set-up included); the
+                                // fastest of `repeats` identical runs (measure() in run_meter.hpp)
+  int repeats = 1;
   double memory_bytes = 0;      // peak resident set during the run minus the resident set before it
   int threads = 1;              // OpenMP threads the run was allowed
   int cores = 1;                // hardware threads of the machine
@@ -52,7 +54,7 @@ std::vector<T> by_mode(Mode mode, std::vector<T> quick, std::vector<T> full) {
 }
 
 // Writes DIR/NAME.csv: setting, group, the value columns (union over rows, first-seen order),
-// wall_s, memory_bytes, threads, cores, load_1min.
+// wall_s, repeats, memory_bytes, threads, cores, load_1min.
 void write_csv(const StudyResult& s, const std::string& path);
 
 // Least-squares slope of log(y) against log(x) over the pairs where both are positive and finite.
