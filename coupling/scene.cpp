@@ -195,8 +195,10 @@ Scene parse_scene(const SceneReader& reader) {
   if (auto w = root.optional_table("watchdog")) {
     s.watchdog.max_mass_drift = w->number_or("max_mass_drift", 1e-8, {0.0, 1.0}, "");
     s.watchdog.max_clamped_share = w->number_or("max_clamped_share", 0.1, {0.0, 1.0}, "");
+    s.watchdog.max_overlap = w->number_or("max_overlap", 0.25, {0.0, 1.0}, "");
     w->finish();
   }
+  if (auto c = root.optional_table("checkpoint")) s.checkpoint = parse_checkpoint(*c);
   if (s.output.interval == 0.0) s.output.interval = s.time.end / 100.0;
   if (s.output.frame_interval == 0.0) s.output.frame_interval = s.time.end / 10.0;
   root.finish();

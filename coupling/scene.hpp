@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "coupling/scene_reader.hpp"
+#include "coupling/scene_checkpoint.hpp"
 #include "coupling/scene_free_surface.hpp"
 #include "coupling/scene_rheology.hpp"
 
@@ -102,6 +103,7 @@ struct Output {
 struct Watchdog {
   double max_mass_drift = 1e-8;        // relative change of the fluid mass
   double max_clamped_share = 0.1;      // share of fluid cells whose tau was clamped
+  double max_overlap = 0.25;           // particle overlap / smaller radius (pairs and walls)
 };
 
 struct Scene {
@@ -117,6 +119,7 @@ struct Scene {
   ParticleSet particles;
   Output output;
   Watchdog watchdog;
+  CheckpointOptions checkpoint;        // [checkpoint] (coupling/scene_checkpoint.hpp)
   std::array<int, 3> cells() const;    // lattice cells along x, y, z
 };
 

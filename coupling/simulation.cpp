@@ -5,6 +5,10 @@
 #include <sstream>
 
 #include "coupling/dem_setup.hpp"
+#include "coupling/overlap_watchdog.hpp"
+#include "dem/system_state.hpp"
+#include "io/state_archive.hpp"
+#include "lbm/fluid_solver_state.hpp"
 #include "lbm/fluid_solver.hpp"
 #include "lbm/free_surface/free_surface_solver.hpp"
 #include "lbm/rheology/smagorinsky.hpp"
@@ -34,6 +38,8 @@ struct Simulation::FluidRun {
   virtual void fill(Record& r, const lbm::UnitConverter& uc, int walls) const = 0;
   virtual Profile profile(const lbm::UnitConverter& uc) const = 0;
   virtual FluidFrame frame(const lbm::UnitConverter&) const { return {}; }
+  virtual void save(io::StateWriter&) const { throw SimulationError("checkpoints of this fluid are not available yet"); }
+  virtual void restore(const io::StateReader&) { throw SimulationError("checkpoints of this fluid are not available yet"); }
 };
 
 template <class T>
@@ -47,6 +53,8 @@ struct Simulation::FluidRunT final : Simulation::FluidRun {
   std::size_t memory() const override { return solver.memory_bytes(); }
   double mass() const override { return solver.total_mass(); }
   lbm::RheologyStats rheology() const override { return solver.rheology_stats(); }
+  void save(io::StateWriter& w) const override { solver.save_state(w, "fluid"); }
+  void restore(const io::StateReader& r) override { solver.restore_state(r, "fluid"); }
 
   void fill(Record& r, const lbm::UnitConverter& uc, int walls) const override {
     const lbm::Grid& g = solver.grid();
@@ -367,8 +375,27 @@ Record Simulation::record() const {
       throw WatchdogError(o.str());
     }
     r.front_x = fx;
+    const std::string ov = overlap_message(deepest_overlap(*dem_), scene_.watchdog.max_overlap, steps_done(), r.time);
+    if (!ov.empty()) throw WatchdogError(ov);
   }
   return r;
+}
+
+void Simulation::save_state(io::StateWriter& w) const {
+  w.put_value("simulation/steps_done", std::int64_t(steps_done()));
+  w.put_value("simulation/dem_steps", std::int64_t(dem_steps_));
+  w.put_value("simulation/mass0", mass0_);
+  if (fluid_) fluid_->save(w);
+  if (dem_) dem_->save_state(w);
+}
+
+void Simulation::restore_state(const io::StateReader& r) {
+  dem_steps_ = long(r.value<std::int64_t>("simulation/dem_steps"));
+  mass0_ = r.value<double>("simulation/mass0");
+  if (fluid_) fluid_->restore(r);
+  if (dem_) dem_->restore_state(r);
+  if (r.value<std::int64_t>("simulation/steps_done") != steps_done())
+    throw SimulationError("checkpoint: restored step count differs from the stored one (damaged checkpoint)");
 }
 
 Profile Simulation::profile() const { return fluid_ ? fluid_->profile(*units_) : Profile{}; }

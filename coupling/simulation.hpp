@@ -11,6 +11,11 @@
 #include "dem/dem_system.hpp"
 #include "lbm/units.hpp"
 
+namespace io {
+class StateWriter;
+class StateReader;
+}  // namespace io
+
 namespace coupling {
 
 class SimulationError : public std::runtime_error {
@@ -80,6 +85,10 @@ class Simulation {
 
   void step();
   Record record() const;                 // also runs the watchdog (throws WatchdogError)
+  // Checkpoints (issue 9, coupling/checkpoint.hpp): the whole state of the enabled solvers; restore
+  // into a Simulation built from the same scene, which then continues bit for bit.
+  void save_state(io::StateWriter& w) const;
+  void restore_state(const io::StateReader& r);
   struct FluidRun;                       // the fluid solver behind a plain interface (one call per step)
   Profile profile() const;
   ParticleFrame particle_frame() const;

@@ -97,6 +97,13 @@ class System {
   const Stats& stats() const { return stats_; }
   const ContactList& pair_list() const { return nl_.pairs; }
 
+  // Checkpoints (dem/system_state.hpp): the whole mutable state (particles, contact histories,
+  // walls and their loads, breakage, counters), so that a restored system continues bit for bit.
+  template <class Archive>
+  void save_state(Archive& a) const;
+  template <class Archive>
+  void restore_state(const Archive& a);
+
  private:
   void compute_forces(double dt);
   template <RollingModel R>

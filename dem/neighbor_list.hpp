@@ -5,6 +5,7 @@
 // A pair enters the list when the gap between surfaces is below `skin`; the list stays valid
 // until some particle has moved more than skin/2 since the build.
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "dem/particles.hpp"
@@ -40,6 +41,12 @@ class NeighborLists {
   ContactList pairs;
   ContactList wall_contacts;
   int builds = 0;
+
+  // Checkpoints (dem/system_state.hpp): lists, histories and build positions, bit for bit.
+  template <class Archive>
+  void save_state(Archive& a, const std::string& prefix) const;
+  template <class Archive>
+  void restore_state(const Archive& a, const std::string& prefix);
 
  private:
   std::vector<Vec3> x_at_build_;

@@ -5,6 +5,7 @@
 #include <array>
 #include <cstddef>
 #include <functional>
+#include <string>
 #include <vector>
 
 #include "lbm/bounce_back.hpp"
@@ -74,6 +75,13 @@ class FluidSolver {
   RheologyStats rheology_stats() const;
 
   std::size_t memory_bytes() const;
+
+  // Checkpoints (lbm/fluid_solver_state.hpp): populations, per-cell fields and the step count, over
+  // any archive with put/get of named arrays; restore into a solver built from the same scene.
+  template <class Archive>
+  void save_state(Archive& a, const std::string& prefix) const;
+  template <class Archive>
+  void restore_state(const Archive& a, const std::string& prefix);
 
   // Partially saturated cells (DESIGN 7.1, lbm/psm/): with a coverage attached, each step runs the
   // plain kernel over coverage->uncovered and the PSM kernel over coverage->covered (same policies);

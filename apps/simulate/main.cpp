@@ -1,4 +1,4 @@
-// simulate --scene FILE --out DIR [--force] [--no-plots]
+// simulate --scene FILE --out DIR [--force] [--no-plots]   |   simulate --resume DIR [--no-plots]
 // The generic scene runner: loads and validates a scene, runs whatever it enables, writes the
 // HDF5 time series and final fields under DIR, and plots them. On bad input it exits 2 and writes
 // nothing; a run that goes numerically wrong exits 3 with where and why.
@@ -17,6 +17,7 @@
 #include "io/time_series.hpp"
 #include "io/vdb_frames.hpp"
 #include "lbm/units.hpp"
+#include "run_checkpoints.hpp"
 
 namespace {
 volatile std::sig_atomic_t g_stop = 0;
@@ -25,20 +26,42 @@ extern "C" void on_signal(int sig) { g_stop = sig; }
 
 int main(int argc, char** argv) {
   CLI::App app{"simulate: run a debris-flow engine scene (TOML) and write its outputs"};
-  std::string scene_path, out;
+  std::string scene_path, out, resume;
   bool force = false, no_plots = false;
-  app.add_option("--scene", scene_path, "scene file (TOML), see docs/scene_schema.md")->required();
-  app.add_option("--out", out, "output directory (must not exist or be empty, unless --force)")->required();
+  double stop_at = 0;
+  auto* scene_opt = app.add_option("--scene", scene_path, "scene file (TOML), see docs/scene_schema.md");
+  auto* out_opt = app.add_option("--out", out, "output directory (must not exist or be empty, unless --force)");
+  app.add_option("--resume", resume, "continue the run in DIR from its newest checkpoint (docs/reliability.md)")
+      ->excludes(scene_opt)->excludes(out_opt);
+  app.add_option("--stop-at", stop_at, "stop as on SIGTERM (checkpoint, exit 130) once the simulated time reaches this [s]");
   app.add_flag("--force", force, "overwrite a non-empty output directory");
   app.add_flag("--no-plots", no_plots, "skip the PNG plots");
   CLI11_PARSE(app, argc, argv);
+  if (resume.empty() && (scene_path.empty() || out.empty())) {
+    std::fprintf(stderr, "simulate: error: give --scene FILE --out DIR, or --resume DIR\n");
+    return 2;
+  }
   std::signal(SIGXFSZ, SIG_IGN);  // a file-size limit makes writes fail (reported) instead of killing us
 
   std::unique_ptr<coupling::Simulation> sim;
+  coupling::RunState run;  // what a checkpoint holds besides the solvers
   try {
-    const scene::Scene sc = scene::load_scene(scene_path);
-    sim = std::make_unique<coupling::Simulation>(sc);
-    io::prepare_output_dir(out, force);
+    if (!resume.empty()) {
+      auto r = simulate_app::resume_run(resume);
+      sim = std::move(r.sim);
+      run = std::move(r.run);
+      out = resume;
+      scene_path = run.scene_file;
+      std::fprintf(stderr, "simulate: resuming from %s (t = %g s, step %ld)\n", r.from.c_str(), sim->time(), sim->steps_done());
+    } else {
+      const scene::Scene sc = scene::load_scene(scene_path);
+      sim = std::make_unique<coupling::Simulation>(sc);
+      io::prepare_output_dir(out, force);
+      std::filesystem::remove_all(simulate_app::checkpoint_dir(out));  // a forced rerun must not resume an older run
+      run.scene_text = simulate_app::read_text_file(scene_path);
+      run.scene_file = std::filesystem::absolute(scene_path).string();
+    }
+    std::filesystem::create_directories(simulate_app::checkpoint_dir(out));
   } catch (const std::exception& e) {
     std::fprintf(stderr, "simulate: error: %s\n", e.what());
     return 2;
@@ -79,11 +102,22 @@ int main(int argc, char** argv) {
   int status = 0;
   try {
     io::TimeSeriesWriter series(series_path, cols, {{"scene", sc.name}, {"scene_file", scene_path}});
+    std::vector<std::string> names;
+    for (const auto& c : cols) names.push_back(c.name);
+    const bool resumed = !run.columns.empty();
+    if (resumed && names != run.columns) throw io::IoError(series_path + ": the checkpoint's series has other columns than this build writes");
+    run.columns = names;
+    for (std::size_t k = 0; k < run.rows(); ++k)  // the series up to the checkpoint, as it was then
+      series.append(std::vector<double>(run.series.begin() + k * names.size(), run.series.begin() + (k + 1) * names.size()));
     coupling::Progress progress(sc.time.end, sim->has_fluid() ? "MLUPS" : "M particle-steps/s");
     const long every = std::max(1L, long(std::llround(uc.time_to_steps(sc.output.interval))));
-    auto write_record = [&] {
+    const long steps0 = sim->steps_done();
+    const double wall0 = run.wall_time;
+    coupling::CheckpointClock clock(sc.checkpoint, run.next_checkpoint, 0.0);
+    // scheduled records also go into the checkpointed series; the extra record at a stop does not
+    auto write_record = [&](bool scheduled = true) {
       const auto r = sim->record();
-      std::vector<double> row = {r.time, r.kinetic_energy, r.mean_velocity_x, r.max_speed, r.mass_error, progress.elapsed()};
+      std::vector<double> row = {r.time, r.kinetic_energy, r.mean_velocity_x, r.max_speed, r.mass_error, wall0 + progress.elapsed()};
       for (const auto& f : r.wall_forces) row.insert(row.end(), f.begin(), f.end());
       if (sim->has_fluid()) row.insert(row.end(), {r.front_x_liquid, r.tau_capped, r.tau_clamped});
       if (sim->has_particles()) {
@@ -91,6 +125,7 @@ int main(int argc, char** argv) {
         for (const auto& f : r.solid_wall_forces) row.insert(row.end(), f.begin(), f.end());
       }
       series.append(row);
+      if (scheduled) run.series.insert(run.series.end(), row.begin(), row.end());
       char extra[128];
       if (sim->has_fluid())
         std::snprintf(extra, sizeof extra, "u_max %.3g m/s | mass err %.1e | tau clamped %.0f", r.max_speed, r.mass_error,
@@ -98,26 +133,22 @@ int main(int argc, char** argv) {
       else
         std::snprintf(extra, sizeof extra, "%.0f particles | front %.3f m | KE %.3g J", r.particles, r.front_x,
                       r.kinetic_energy_solid);
-      progress.update(r.time, double(sim->cells()) * double(sim->steps_done()), extra,
+      progress.update(r.time, double(sim->cells()) * double(sim->steps_done() - steps0), extra,
                       sim->steps_done() == sim->total_steps());
     };
     const double frame_dt = sc.particles.frame_interval > 0 ? sc.particles.frame_interval : sc.time.end / 10.0;
-    int frame_no = 0;
-    double next_frame = 0.0;
     auto write_frame = [&] {
-      if (!sim->has_particles() || sim->time() + 1e-12 < next_frame) return;
+      if (!sim->has_particles() || sim->time() + 1e-12 < run.next_particle_frame) return;
       const auto f = sim->particle_frame();
       char name[64];
-      std::snprintf(name, sizeof name, "/particles_%04d.h5", frame_no++);
+      std::snprintf(name, sizeof name, "/particles_%04ld.h5", run.particle_frames++);
       io::write_arrays_atomically(out + name, {{"x", "m", f.x}, {"y", "m", f.y}, {"z", "m", f.z}, {"radius", "m", f.radius},
                                                {"vx", "m/s", f.vx}, {"vy", "m/s", f.vy}, {"vz", "m/s", f.vz}, {"type", "1", f.type}},
                                   {{"time", std::to_string(sim->time())}, {"types", "0 unbreakable, 1 breakable"}});
-      next_frame += frame_dt;
+      run.next_particle_frame += frame_dt;
     };
-    int vdb_no = 0;
-    double next_vdb = 0.0;
     auto write_vdb = [&] {
-      if (!sim->has_free_surface() || !sc.output.frames || sim->time() + 1e-12 < next_vdb) return;
+      if (!sim->has_free_surface() || !sc.output.frames || sim->time() + 1e-12 < run.next_vdb_frame) return;
       const auto ff = sim->fluid_frame();
       io::VdbFrame v;
       v.voxel_size = ff.dx;
@@ -130,28 +161,41 @@ int main(int argc, char** argv) {
       v.metadata.push_back({"scene", sc.name});
       std::filesystem::create_directories(out + "/frames");
       char name[64];
-      std::snprintf(name, sizeof name, "/frames/fluid_%04d.vdb", vdb_no++);
+      std::snprintf(name, sizeof name, "/frames/fluid_%04ld.vdb", run.vdb_frames++);
       try {
         io::write_vdb_frame(out + name, v);
       } catch (const io::VdbError& e) {
         throw io::IoError(e.what());
       }
-      next_vdb += sc.output.frame_interval;
+      run.next_vdb_frame += sc.output.frame_interval;
+    };
+    auto checkpoint = [&]() {  // at the end of a step whose outputs are written
+      clock.written(sim->time(), progress.elapsed());
+      run.next_checkpoint = clock.next_time();
+      run.wall_time = wall0 + progress.elapsed();
+      const auto f = simulate_app::rotate_checkpoint(out, sim->steps_done(), sc.checkpoint.keep, *sim, run);
+      std::fprintf(stderr, "simulate: checkpoint %s (%.1f MB in %.2f s)\n", f.path.c_str(), f.megabytes, f.seconds);
+      return f.path;
     };
     try {
-      write_record();
-      write_frame();
-      write_vdb();
+      if (!resumed) {
+        write_record();
+        write_frame();
+        write_vdb();
+      }
       std::signal(SIGINT, on_signal);
       std::signal(SIGTERM, on_signal);
       while (sim->steps_done() < sim->total_steps()) {
-        if (g_stop) {  // Ctrl-C / SIGTERM: the step is finished; record it and stop cleanly
-          write_record();
+        if (g_stop || (stop_at > 0 && sim->time() + 1e-12 >= stop_at)) {  // Ctrl-C / SIGTERM / --stop-at: the step is
+          // finished; checkpoint, record it and stop cleanly
+          checkpoint();
+          write_record(false);
           progress.finish();
           std::fprintf(stderr,
-                       "simulate: stopped by signal %d at t = %g s (step %ld of %ld); the outputs so far are complete in %s. "
-                       "Resuming is not available yet: rerun with --force to start again.\n",
-                       int(g_stop), sim->time(), sim->steps_done(), sim->total_steps(), out.c_str());
+                       "simulate: stopped (%s) at t = %g s (step %ld of %ld); the outputs so far are complete in %s.\n"
+                       "  resume with: simulate --resume %s\n",
+                       g_stop ? (g_stop == SIGINT ? "SIGINT" : "SIGTERM") : "--stop-at", sim->time(), sim->steps_done(),
+                       sim->total_steps(), out.c_str(), out.c_str());
           status = 130;
           break;
         }
@@ -159,11 +203,21 @@ int main(int argc, char** argv) {
         if (sim->steps_done() % every == 0 || sim->steps_done() == sim->total_steps()) write_record();
         write_frame();
         write_vdb();
+        if (sc.checkpoint.enabled() && sim->steps_done() < sim->total_steps() && clock.due(sim->time(), progress.elapsed()))
+          checkpoint();
       }
     } catch (const coupling::WatchdogError& e) {
       progress.finish();
       std::fprintf(stderr, "simulate: run stopped: %s\n  the series up to here is in %s\n", e.what(), series_path.c_str());
       status = 3;
+      char name[64];  // the state at the trip, for inspection (not in the resume rotation)
+      std::snprintf(name, sizeof name, "/diagnostic_step_%ld.h5", sim->steps_done());
+      try {
+        const auto f = simulate_app::write_run_checkpoint(out + name, *sim, run);
+        std::fprintf(stderr, "  diagnostic checkpoint (state at the trip): %s (%.1f MB)\n", f.path.c_str(), f.megabytes);
+      } catch (const std::exception& d) {
+        std::fprintf(stderr, "  no diagnostic checkpoint: %s\n", d.what());
+      }
     }
     progress.finish();
     series.close();
@@ -172,10 +226,7 @@ int main(int argc, char** argv) {
       io::write_arrays_atomically(out + "/profile.h5", {{"z", "m", p.z}, {"u_x", "m/s", p.u_x}},
                                   {{"scene", sc.name}, {"time", std::to_string(sim->time())}});
     }
-    std::ifstream in(scene_path);
-    std::stringstream copy;
-    copy << in.rdbuf();
-    io::write_text_atomically(out + "/scene.toml", copy.str());
+    io::write_text_atomically(out + "/scene.toml", run.scene_text);
   } catch (const io::IoError& e) {
     std::fprintf(stderr, "simulate: output error: %s\n", e.what());
     std::fflush(stderr);
