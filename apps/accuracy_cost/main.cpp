@@ -98,6 +98,7 @@ int main(int argc, char** argv) {
   }
   const Mode mode = full ? Mode::full : Mode::quick;
   fix_malloc_threshold();
+  repeat_budget() = mode == Mode::full ? 20.0 : 2.0;
   int failures = 0;
   for (const auto& s : chosen) {
     try {

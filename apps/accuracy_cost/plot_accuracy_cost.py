@@ -10,6 +10,7 @@ import csv
 import math
 
 import matplotlib.pyplot as plt
+from matplotlib.ticker import FuncFormatter, NullFormatter
 
 
 def number(text):
@@ -57,6 +58,10 @@ def main():
         ax.annotate(s + " (reference)", (t, floor), textcoords="offset points", xytext=(4, 4), fontsize=7)
     ax.set_xscale("log")
     ax.set_yscale("log")
+    plain = FuncFormatter(lambda v, _: f"{v:g}")
+    times = [number(r["wall_s"]) for r in rows if number(r["wall_s"]) > 0]
+    ax.xaxis.set_major_formatter(plain)  # a narrow time range gets labelled minor ticks too
+    ax.xaxis.set_minor_formatter(plain if times and max(times) / min(times) < 20 else NullFormatter())
     threads = sorted({r["threads"] for r in rows})
     ax.set_xlabel("wall time [s] (%s thread(s) on %s shared cores)" % ("/".join(threads), rows[0]["cores"]))
     ax.set_ylabel("error")

@@ -99,7 +99,11 @@ std::string report_section(const StudyResult& s, Mode mode, const std::string& m
   for (const auto& f : s.findings) o << "- " << f << "\n";
   double lo = 1e300, hi = 0;
   for (const auto& r : s.rows) { lo = std::min(lo, r.cost.load_1min); hi = std::max(hi, r.cost.load_1min); }
-  o << "- Wall times are single runs on a shared machine (load average " << fmt(lo, 2) << "-" << fmt(hi, 2) << " during the study on "
+  int reps_lo = 1 << 30, reps_hi = 0;
+  for (const auto& r : s.rows) { reps_lo = std::min(reps_lo, r.cost.repeats); reps_hi = std::max(reps_hi, r.cost.repeats); }
+  o << "- Wall times are the fastest of " << reps_lo;
+  if (reps_hi > reps_lo) o << '-' << reps_hi;
+  o << " identical run(s) per setting on a shared machine (load average " << fmt(lo, 2) << "-" << fmt(hi, 2) << " during the study on "
     << (s.rows.empty() ? 0 : s.rows.front().cost.cores) << " cores): ratios between runs shorter than a second, or taken at "
     << "different loads, are noisy.\n\n";
   return o.str();

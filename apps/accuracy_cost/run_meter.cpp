@@ -28,6 +28,11 @@ double load_average() {
 
 }  // namespace
 
+double& repeat_budget() {
+  static double seconds = 2.0;
+  return seconds;
+}
+
 void fix_malloc_threshold() { mallopt(M_MMAP_THRESHOLD, 256 * 1024); }
 
 RunMeter::RunMeter() {

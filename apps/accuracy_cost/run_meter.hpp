@@ -34,18 +34,18 @@ class ThreadsFor {
 };
 
 // Runs `run` (a deterministic setting) once, and again while the runs so far took less than
-// kRepeatBudget seconds, at most kMaxRepeats times; returns the last result with the cost of the
+// repeat_budget() seconds, at most kMaxRepeats times; returns the last result with the cost of the
 // fastest run (on a shared machine the minimum is the least disturbed measurement) and the largest
-// memory reading.
-constexpr double kRepeatBudget = 2.0;
+// memory reading. The budget is 2 s in quick mode (CI) and 20 s in full mode (set by main).
 constexpr int kMaxRepeats = 3;
+double& repeat_budget();
 template <class F>
 auto measure(F&& run, Cost& cost) {
   RunMeter first;
   auto result = run();
   cost = first.stop();
   double total = cost.wall_s;
-  while (cost.repeats < kMaxRepeats && total < kRepeatBudget) {
+  while (cost.repeats < kMaxRepeats && total < repeat_budget()) {
     RunMeter again;
     result = run();
     const Cost c = again.stop();

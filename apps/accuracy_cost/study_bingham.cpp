@@ -98,7 +98,9 @@ StudyResult study_bingham(Mode mode) {
     }
     st.findings.push_back("Bn = " + fmt(2 * y0) + ": observed order of the L2 error (log-log slope over H = " +
                           std::to_string(cells.front()) + "-" + std::to_string(cells.back()) + "): " +
-                          fmt(log_log_slope(h, e), 2) + ".");
+                          fmt(log_log_slope(h, e), 2) + "; between the two finest: " +
+                          fmt(std::log(e[e.size() - 2] / e.back()) / std::log(h[h.size() - 2] / h.back()), 2) +
+                          " (a floor of the bi-viscous cap shows as an order falling towards 0).");
   }
   return st;
 }

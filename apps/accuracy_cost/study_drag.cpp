@@ -105,6 +105,11 @@ StudyResult study_drag(Mode mode) {
     for (double target : diameters) {
       const int L = std::max(4, int(std::lround(target / std::cbrt(6.0 * phi / kPi))));
       const double d = L * std::cbrt(6.0 * phi / kPi);
+      if (d + 2.0 >= L) {  // coupling/psm/psm_coupler.cpp: a sphere and its boundary cells must fit the period
+        st.findings.push_back("d = " + fmt(d, 3) + " at phi = " + fmt(phi) + " not run: the periodic box of " +
+                              std::to_string(L) + " cells is narrower than d + 2 (PsmCoupler refuses it).");
+        continue;
+      }
       const ThreadsFor threads(double(L) * L * L);
       Row r;
       const DragRun dr = measure([&] { return steady_drag(L, phi); }, r.cost);
