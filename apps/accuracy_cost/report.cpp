@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <vector>
 
 #include "studies.hpp"
 
@@ -56,20 +57,25 @@ std::string table(const StudyResult& s) {
 
 // Absolute errors: the cheapest setting within 10% of the smallest error measured. Errors against a
 // reference run of the study (that row has none): the cheapest setting within 5% of it.
-std::string cheapest_near_best(const StudyResult& s) {
+// Over the rows of `group` (all rows when empty).
+std::string cheapest_near_best(const StudyResult& s, const std::string& group) {
   const auto& e = s.errors.front();
+  std::vector<const Row*> rows;
+  for (const auto& r : s.rows)
+    if (group.empty() || r.group == group) rows.push_back(&r);
   const Row* best = nullptr;
-  for (const auto& r : s.rows)
-    if (!std::isfinite(r.get(e.name))) best = &r;  // the reference run
+  for (const Row* r : rows)
+    if (!std::isfinite(r->get(e.name))) best = r;  // the reference run
   const bool self = best != nullptr;
-  for (const auto& r : s.rows)
-    if (!self && std::isfinite(r.get(e.name)) && (!best || r.get(e.name) < best->get(e.name))) best = &r;
+  for (const Row* r : rows)
+    if (!self && std::isfinite(r->get(e.name)) && (!best || r->get(e.name) < best->get(e.name))) best = r;
   if (!best) return "";
   const double limit = self ? 0.05 : 1.1 * best->get(e.name);
   const Row* cheap = best;
-  for (const auto& r : s.rows)
-    if (std::isfinite(r.get(e.name)) && r.get(e.name) <= limit && r.cost.wall_s < cheap->cost.wall_s) cheap = &r;
+  for (const Row* r : rows)
+    if (std::isfinite(r->get(e.name)) && r->get(e.name) <= limit && r->cost.wall_s < cheap->cost.wall_s) cheap = r;
   std::ostringstream o;
+  if (!group.empty()) o << group << ": ";
   if (self)
     o << "Reference: " << best->setting << " (" << fmt(best->cost.wall_s) << " s)";
   else
@@ -95,7 +101,13 @@ std::string report_section(const StudyResult& s, Mode mode, const std::string& m
   o << "What accuracy costs (" << s.errors.front().label << "):\n\n";
   for (const auto& r : s.rows)
     if (r.compare_to >= 0) o << "- " << trade(s.rows[r.compare_to], r, s.errors.front()) << "\n";
-  o << "- " << cheapest_near_best(s) << "\n";
+  std::vector<std::string> groups{""};
+  if (s.groups_are_cases) {
+    groups.clear();
+    for (const auto& r : s.rows)
+      if (std::find(groups.begin(), groups.end(), r.group) == groups.end()) groups.push_back(r.group);
+  }
+  for (const auto& g : groups) o << "- " << cheapest_near_best(s, g) << "\n";
   for (const auto& f : s.findings) o << "- " << f << "\n";
   double lo = 1e300, hi = 0;
   for (const auto& r : s.rows) { lo = std::min(lo, r.cost.load_1min); hi = std::max(hi, r.cost.load_1min); }

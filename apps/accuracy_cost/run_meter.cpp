@@ -4,6 +4,7 @@
 #include <omp.h>
 
 #include <cstdlib>
+#include <ctime>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -72,6 +73,10 @@ std::string machine_description() {
   o.precision(2);
   o << std::fixed << std::thread::hardware_concurrency() << " hardware threads (" << model << "), " << omp_get_max_threads()
     << " OpenMP threads; load average " << l[0] << ", " << l[1] << ", " << l[2] << " (1, 5, 15 min)";
+  const std::time_t now = std::time(nullptr);
+  char when[32];
+  std::strftime(when, sizeof when, "%Y-%m-%d %H:%M UTC", std::gmtime(&now));
+  o << "; " << when;
   return o.str();
 }
 

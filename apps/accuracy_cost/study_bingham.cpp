@@ -87,6 +87,7 @@ StudyResult study_bingham(Mode mode) {
   const auto plug = by_mode<double>(mode, {0.25}, {0.25, 0.5});  // y0/h
   StudyResult st{"bingham", "Bingham Poiseuille: L2 error against the analytic profile", {}, {{"err_l2", "L2 error vs analytic"}},
                  {}, "analytic Bingham channel profile (plug half-width y0/h = Bn/2)"};
+  st.groups_are_cases = true;
   for (double y0 : plug) {
     std::vector<double> h, e;
     for (int H : cells) {

@@ -99,6 +99,7 @@ StudyResult study_drag(Mode mode) {
   const auto fractions = by_mode<double>(mode, {0.064}, {0.064, 0.216});
   StudyResult st{"drag", "Zick & Homsy drag (PSM, B = E): error against wall time", {}, {{"err_abs", "|K/K_ZH - 1|"}}, {},
                  "Zick & Homsy (1982) Table 2, simple cubic K(phi)"};
+  st.groups_are_cases = true;
   for (double phi : fractions) {
     const double Kref = table.at(phi);
     std::vector<double> dd, e;

@@ -45,6 +45,7 @@ struct StudyResult {
   std::vector<ErrorColumn> errors;    // first one: the main measure of the study
   std::vector<std::string> findings;  // sentences computed from the numbers by the study
   std::string reference;              // what the errors are measured against
+  bool groups_are_cases = false;      // groups are different flows (compare settings within a group only)
 };
 
 // The settings of a mode: the CI subset or the whole study.
