@@ -22,6 +22,10 @@ std::string trade(const Row& a, const Row& b, const ErrorColumn& e) {
     o << "; it differs from it by " << fmt(eb) << " (" << e.label << ").";
     return o.str();
   }
+  if (!std::isfinite(eb)) {  // `b` is the reference run of the error
+    o << "; it is the run the errors are measured against.";
+    return o.str();
+  }
   if (!(ea > 0) || !(eb > 0)) {
     o << "; " << e.label << " " << fmt(ea) << " -> " << fmt(eb) << ".";
     return o.str();

@@ -10,6 +10,7 @@
 // There is no exact answer: each scale is compared with the stiffest one run.
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 
 #include "coupling/dem_setup.hpp"
 #include "coupling/scene.hpp"
@@ -33,9 +34,10 @@ double centroid_x(const dem::Particles& p) {
   return p.x.empty() ? 0.0 : s / double(p.x.size());
 }
 
-Collapse run_collapse(double young_scale, long n_particles, double end_time) {
+Collapse run_collapse(double young_scale, long n_particles, double end_time, std::uint64_t seed_offset) {
   auto sc = scene::load_scene(std::string(DEBRIS_SOURCE_DIR) + "/data/scenes/granular_collapse.toml");
   sc.particles.young_scale = young_scale;
+  sc.particles.seed += seed_offset;  // another jitter of the lattice packing: a second realisation
   if (n_particles > 0) sc.particles.n_unbreakable = n_particles;
   sc.time.end = end_time;
   auto dem = coupling::build_dem(sc);
@@ -70,6 +72,27 @@ Collapse run_collapse(double young_scale, long n_particles, double end_time) {
   return c;
 }
 
+// The row of one run; errors against `ref` (none for the reference itself).
+Row collapse_row(const Collapse& c, const Collapse* ref, double scale) {
+  Row r;
+  r.set("young_scale", scale);
+  r.set("young_Pa", 70e9 * scale);
+  r.set("particles", double(c.particles));
+  r.set("dt_s", c.dt);
+  r.set("steps", double(c.steps));
+  r.set("peak_barrier_force_N", c.peak_force);
+  r.set("peak_barrier_force_raw_N", c.peak_raw);
+  r.set("static_barrier_force_N", c.static_force);
+  r.set("runout_centroid_m", c.runout);
+  r.set("arrival_time_s", c.arrival);
+  r.set("kinetic_energy_end_J", c.kinetic_end);
+  r.set("err_peak_force", ref ? std::fabs(c.peak_force / ref->peak_force - 1.0) : kMissing);
+  r.set("err_runout", ref ? std::fabs(c.runout - ref->runout) / (ref->runout - ref->centroid0) : kMissing);
+  r.set("err_arrival", ref ? std::fabs(c.arrival / ref->arrival - 1.0) : kMissing);
+  r.set("err_static_force", ref ? std::fabs(c.static_force / ref->static_force - 1.0) : kMissing);
+  return r;
+}
+
 }  // namespace
 
 StudyResult study_dem_stiffness(Mode mode) {
@@ -81,54 +104,71 @@ StudyResult study_dem_stiffness(Mode mode) {
                  {{"err_peak_force", "peak barrier force vs stiffest"}, {"err_runout", "runout vs stiffest"}}, {}, ""};
   std::vector<Collapse> runs;
   for (double s : scales) {
-    Row r;
-    runs.push_back(measure([&] { return run_collapse(s, n, end); }, r.cost));
-    const Collapse& c = runs.back();
+    Cost cost;
+    runs.push_back(measure([&] { return run_collapse(s, n, end, 0); }, cost));
+    Row r = collapse_row(runs.back(), runs.size() > 1 ? &runs.front() : nullptr, s);
+    r.cost = cost;
     r.setting = "E=70GPa x " + fmt(s);
     r.group = "Young's modulus scale";
-    r.set("young_scale", s);
-    r.set("young_Pa", 70e9 * s);
-    r.set("particles", double(c.particles));
-    r.set("dt_s", c.dt);
-    r.set("steps", double(c.steps));
-    r.set("peak_barrier_force_N", c.peak_force);
-    r.set("peak_barrier_force_raw_N", c.peak_raw);
-    r.set("static_barrier_force_N", c.static_force);
-    r.set("runout_centroid_m", c.runout);
-    r.set("arrival_time_s", c.arrival);
-    r.set("kinetic_energy_end_J", c.kinetic_end);
-    const Collapse& ref = runs.front();
-    const bool is_ref = runs.size() == 1;
-    r.set("err_peak_force", is_ref ? kMissing : std::fabs(c.peak_force / ref.peak_force - 1.0));
-    r.set("err_runout", is_ref ? kMissing : std::fabs(c.runout - ref.runout) / (ref.runout - ref.centroid0));
-    r.set("err_arrival", is_ref ? kMissing : std::fabs(c.arrival / ref.arrival - 1.0));
-    if (!is_ref) r.compare_to = int(st.rows.size()) - 1;
+    if (runs.size() > 1) r.compare_to = int(st.rows.size()) - 1;
     st.rows.push_back(r);
     progress("dem_stiffness", r);
   }
   st.reference = "the stiffest run, E = 70 GPa x " + fmt(scales.front()) + " (" + std::to_string(runs.front().particles) +
                  " spheres, " + fmt(end) + " s); runout error relative to the centroid's travel";
-  // Where the answer stops changing: the softest scale from which every stiffer one is within 5%.
-  constexpr double kTol = 0.05;
-  std::size_t stop = 0;
-  for (std::size_t k = 1; k < st.rows.size(); ++k) {
-    if (st.rows[k].get("err_peak_force") <= kTol && st.rows[k].get("err_runout") <= kTol) stop = k;
-    else break;
-  }
   if (st.rows.size() < 2) return st;
-  if (stop == 0)
-    st.findings.push_back("Already the first softening (x" + fmt(scales[1]) + ") moves the peak force or the runout by more than " +
-                          fmt_percent(kTol) + ": the answer has not stopped changing at x" + fmt(scales.front()) + ".");
-  else
-    st.findings.push_back("The answer stops changing (peak barrier force and runout within " + fmt_percent(kTol) +
-                          " of the x" + fmt(scales.front()) + " run) down to x" + fmt(scales[stop]) + " (E = " +
-                          fmt(70e9 * scales[stop] / 1e6) + " MPa), which runs x" +
-                          fmt(st.rows.front().cost.wall_s / st.rows[stop].cost.wall_s, 2) + " faster than x" +
-                          fmt(scales.front()) + ".");
-  std::vector<double> s, pk;
-  for (const auto& r : st.rows) { s.push_back(r.get("young_scale")); pk.push_back(r.get("peak_barrier_force_N")); }
-  st.findings.push_back("Peak barrier force ~ scale^" + fmt(log_log_slope(s, pk), 2) +
-                        " (a single Hertz impact would give 0.4; a pile pushed by gravity 0).");
+  // Where the answer stops changing, per measure: the softest scale down to which every softening
+  // stays within 5% of the stiffest run.
+  constexpr double kTol = 0.05;
+  const std::vector<std::pair<std::string, std::string>> measures = {
+      {"err_runout", "runout"}, {"err_static_force", "static barrier load"},
+      {"err_arrival", "arrival time at the barrier"}, {"err_peak_force", "peak barrier force (10 ms mean)"}};
+  for (const auto& [col, what] : measures) {
+    std::size_t stop = 0;
+    double worst = 0;
+    for (std::size_t k = 1; k < st.rows.size(); ++k) {
+      worst = std::max(worst, st.rows[k].get(col));
+      if (!(st.rows[k].get(col) <= kTol)) break;
+      stop = k;
+    }
+    if (stop == 0)
+      st.findings.push_back(what + ": already x" + fmt(scales[1]) + " differs by " + fmt_percent(st.rows[1].get(col)) +
+                            " (> " + fmt_percent(kTol) + ") from x" + fmt(scales.front()) + ".");
+    else
+      st.findings.push_back(what + ": within " + fmt_percent(kTol) + " of x" + fmt(scales.front()) + " down to x" +
+                            fmt(scales[stop]) + " (E = " + fmt(70e9 * scales[stop] / 1e6) + " MPa, x" +
+                            fmt(st.rows.front().cost.wall_s / st.rows[stop].cost.wall_s, 2) + " faster; largest difference " +
+                            fmt_percent(worst) + ").");
+  }
+  std::vector<double> s, pk, raw, wall, steps;
+  for (const auto& r : st.rows) {
+    s.push_back(r.get("young_scale"));
+    pk.push_back(r.get("peak_barrier_force_N"));
+    raw.push_back(r.get("peak_barrier_force_raw_N"));
+    wall.push_back(r.cost.wall_s);
+    steps.push_back(r.get("steps"));
+  }
+  st.findings.push_back("Peak barrier force (10 ms mean) ~ scale^" + fmt(log_log_slope(s, pk), 2) +
+                        ", instantaneous peak ~ scale^" + fmt(log_log_slope(s, raw), 2) +
+                        " (a single Hertz impact: 0.4; a load carried by enduring contacts: 0). Wall time ~ steps^" +
+                        fmt(log_log_slope(steps, wall), 2) + ".");
+  if (mode == Mode::full) {  // a second realisation at the softest scale: the scatter the differences compare with
+    Cost cost;
+    const Collapse other = measure([&] { return run_collapse(scales.back(), n, end, 1); }, cost);
+    Row r = collapse_row(other, &runs.front(), scales.back());
+    r.cost = cost;
+    r.setting = "E=70GPa x " + fmt(scales.back()) + " seed+1";
+    r.group = "realisation";
+    st.rows.push_back(r);
+    progress("dem_stiffness", r);
+    const Collapse& a = runs.back();
+    st.findings.push_back("Realisation scatter (another packing jitter at x" + fmt(scales.back()) + "): peak barrier force " +
+                          fmt_percent(std::fabs(other.peak_force / a.peak_force - 1.0)) + ", runout " +
+                          fmt_percent(std::fabs(other.runout - a.runout) / (a.runout - a.centroid0)) + ", arrival " +
+                          fmt_percent(std::fabs(other.arrival / a.arrival - 1.0)) + ", static load " +
+                          fmt_percent(std::fabs(other.static_force / a.static_force - 1.0)) +
+                          ": differences between scales below these are not a stiffness effect.");
+  }
   return st;
 }
 

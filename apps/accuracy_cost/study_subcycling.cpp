@@ -93,7 +93,7 @@ Impact settle_onto_bed(int n_sub) {
 StudyResult study_subcycling(Mode mode) {
   const auto ns = by_mode<int>(mode, {1, 4, 16, 64}, {1, 2, 4, 8, 16, 32, 64, 128});
   StudyResult st{"subcycling", "DEM sub-steps per fluid step: sphere settling onto the bed (PSM)", {},
-                 {{"err_peak_force", "peak bed force vs largest n"}, {"err_rebound", "rebound vs largest n"}}, {},
+                 {{"err_rebound", "rebound vs largest n"}, {"err_peak_force", "peak bed force vs largest n"}}, {},
                  "the n = " + std::to_string(ns.back()) + " run"};
   std::vector<Impact> runs;
   for (int n : ns) {
@@ -119,9 +119,14 @@ StudyResult study_subcycling(Mode mode) {
     st.rows[k].set("err_rebound", ref ? kMissing : std::fabs(runs[k].rebound - best.rebound));
     progress("subcycling", st.rows[k]);
   }
-  std::vector<double> h, e;
-  for (std::size_t k = 0; k + 1 < runs.size(); ++k) { h.push_back(1.0 / ns[k]); e.push_back(st.rows[k].get("err_peak_force")); }
-  st.findings.push_back("Peak bed force error ~ (1/n)^" + fmt(log_log_slope(h, e), 2) + "; the DEM's share of the step time is " +
+  std::vector<double> h, e, ep;
+  for (std::size_t k = 0; k + 1 < runs.size(); ++k) {
+    h.push_back(1.0 / ns[k]);
+    e.push_back(st.rows[k].get("err_rebound"));
+    ep.push_back(st.rows[k].get("err_peak_force"));
+  }
+  st.findings.push_back("Rebound error ~ (1/n)^" + fmt(log_log_slope(h, e), 2) + ", peak bed force error ~ (1/n)^" +
+                        fmt(log_log_slope(h, ep), 2) + " (the peak is sampled at the DEM steps: scatter of ~1e-3 once the contact is resolved); the DEM's share of the step time is " +
                         fmt_percent(st.rows.front().get("dem_share_of_time")) + " at n = " + std::to_string(ns.front()) +
                         " and " + fmt_percent(st.rows.back().get("dem_share_of_time")) + " at n = " + std::to_string(ns.back()) +
                         " (one sphere: sub-cycling is nearly free here; it scales with the particle count).");

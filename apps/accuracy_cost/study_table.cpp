@@ -73,7 +73,7 @@ std::string fmt(double v, int significant) {
 std::string fmt_percent(double fraction) {
   if (!std::isfinite(fraction)) return "n/a";
   char b[32];
-  std::snprintf(b, sizeof b, "%.2g%%", 100.0 * fraction);
+  std::snprintf(b, sizeof b, "%.3g%%", 100.0 * fraction);
   return b;
 }
 
