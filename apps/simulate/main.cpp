@@ -42,6 +42,8 @@ int main(int argc, char** argv) {
     return 2;
   }
   std::signal(SIGXFSZ, SIG_IGN);  // a file-size limit makes writes fail (reported) instead of killing us
+  std::signal(SIGINT, on_signal);   // from here on a stop request is served at the next step boundary
+  std::signal(SIGTERM, on_signal);
 
   std::unique_ptr<coupling::Simulation> sim;
   coupling::RunState run;  // what a checkpoint holds besides the solvers
@@ -183,8 +185,6 @@ int main(int argc, char** argv) {
         write_frame();
         write_vdb();
       }
-      std::signal(SIGINT, on_signal);
-      std::signal(SIGTERM, on_signal);
       while (sim->steps_done() < sim->total_steps()) {
         if (g_stop || (stop_at > 0 && sim->time() + 1e-12 >= stop_at)) {  // Ctrl-C / SIGTERM / --stop-at: the step is
           // finished; checkpoint, record it and stop cleanly

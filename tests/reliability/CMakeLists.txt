@@ -1,0 +1,8 @@
+# Reliability (issue 9): checkpoint files (atomic, rotation, SIGKILL, file-size limit), exact resume
+# through simulate, the overlap watchdog and its diagnostic checkpoint.
+debris_add_test(test_checkpoint_file SOURCES test_checkpoint_file.cpp LIBS debris_io TIMEOUT 60)
+debris_add_test(test_resume SOURCES test_resume.cpp LIBS debris_io hdf5::hdf5 TIMEOUT 180)
+target_compile_definitions(test_resume PRIVATE SIMULATE_EXE="$<TARGET_FILE:simulate>")
+add_dependencies(test_resume simulate)
+debris_add_test(test_checkpoint_scene SOURCES test_checkpoint_scene.cpp LIBS debris_coupling TIMEOUT 30)
+debris_add_test(test_overlap_watchdog SOURCES test_overlap_watchdog.cpp LIBS debris_coupling TIMEOUT 30)

@@ -1,0 +1,242 @@
+// Exact resume through `simulate` (issue 9): a run stopped half-way (--stop-at, SIGTERM or SIGKILL)
+// and resumed with --resume writes the same series.h5 as a run that was never stopped, bit for bit
+// (every dataset but wall_time), for a DEM-only and a plain-fluid scene. Also: the particle-overlap
+// watchdog and its diagnostic checkpoint, a full disk while checkpointing, resume without checkpoint.
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <hdf5.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <thread>
+
+#include "io/checkpoint.hpp"
+#include "io/time_series.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(in)), {});
+}
+
+fs::path fresh_dir(const std::string& name) {
+  const fs::path p = fs::temp_directory_path() / ("debris_resume_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(p);
+  fs::create_directories(p);
+  return p;
+}
+
+void replace(std::string& text, const std::string& a, const std::string& b) {
+  const auto at = text.find(a);
+  ASSERT_NE(at, std::string::npos) << a;
+  text.replace(at, a.size(), b);
+}
+
+// The granular collapse with 400 spheres, `end` s long (about 3 s of wall time per simulated s).
+std::string dem_scene(const std::string& end, const std::string& extra = "") {
+  std::string t = slurp(fs::path(DEBRIS_SOURCE_DIR) / "data/scenes/granular_collapse.toml");
+  replace(t, "n_unbreakable = 3000", "n_unbreakable = 400");
+  replace(t, "end = 2.0", "end = " + end);
+  replace(t, "interval = 0.005", "interval = 0.01");
+  replace(t, "frame_interval = 0.25", "frame_interval = 0.1");
+  replace(t, "data/materials/table1.toml", std::string(DEBRIS_SOURCE_DIR) + "/data/materials/table1.toml");
+  return t + extra;
+}
+
+// The demo channel on 8 x 8 x 20 cells, `end` s long.
+std::string fluid_scene(const std::string& end, const std::string& extra = "") {
+  std::string t = slurp(fs::path(DEBRIS_SOURCE_DIR) / "data/scenes/demo_inclined_channel.toml");
+  replace(t, "size = [0.02, 0.02, 0.05]", "size = [0.01, 0.01, 0.025]");
+  replace(t, "end = 4.0", "end = " + end);
+  replace(t, "interval = 0.02", "interval = 0.005");
+  return t + extra;
+}
+
+pid_t spawn(const std::vector<std::string>& args, const fs::path& log) {
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    ::dup2(fd, 1);
+    ::dup2(fd, 2);
+    std::vector<char*> argv{const_cast<char*>(SIMULATE_EXE)};
+    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    ::execv(SIMULATE_EXE, argv.data());
+    ::_exit(127);
+  }
+  return pid;
+}
+
+int wait_exit(pid_t pid) {  // exit code, or -signal
+  int st = 0;
+  ::waitpid(pid, &st, 0);
+  return WIFEXITED(st) ? WEXITSTATUS(st) : -WTERMSIG(st);
+}
+
+int run(const std::vector<std::string>& args, const fs::path& log) { return wait_exit(spawn(args, log)); }
+
+std::vector<std::string> datasets(const std::string& path) {
+  std::vector<std::string> names;
+  const hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  if (f < 0) return names;
+  H5G_info_t info;
+  H5Gget_info(f, &info);
+  for (hsize_t k = 0; k < info.nlinks; ++k) {
+    char name[256];
+    H5Lget_name_by_idx(f, ".", H5_INDEX_NAME, H5_ITER_INC, k, name, sizeof name, H5P_DEFAULT);
+    names.push_back(name);
+  }
+  H5Fclose(f);
+  return names;
+}
+
+// "" if every dataset but wall_time holds the same bits in both files, else the first difference.
+std::string difference(const fs::path& a, const fs::path& b) {
+  const auto na = datasets(a.string()), nb = datasets(b.string());
+  if (na.empty() || na != nb) return "different dataset lists in " + a.string() + " and " + b.string();
+  for (const auto& n : na) {
+    if (n == "wall_time") continue;
+    const auto x = io::read_column(a.string(), n), y = io::read_column(b.string(), n);
+    if (x.size() != y.size()) return n + ": " + std::to_string(x.size()) + " vs " + std::to_string(y.size()) + " rows";
+    for (std::size_t k = 0; k < x.size(); ++k)
+      if (std::memcmp(&x[k], &y[k], sizeof(double)) != 0)
+        return n + "[" + std::to_string(k) + "]: " + std::to_string(x[k]) + " vs " + std::to_string(y[k]);
+  }
+  return "";
+}
+
+std::string out_arg(const fs::path& p) { return p.string(); }
+
+// Runs scene `text` whole into dir/full, and into dir/half stopped at `stop_at` s and resumed.
+void full_and_resumed(const fs::path& dir, const std::string& text, const std::string& stop_at) {
+  std::ofstream(dir / "scene.toml") << text;
+  const std::string scene = (dir / "scene.toml").string();
+  ASSERT_EQ(run({"--scene", scene, "--out", out_arg(dir / "full"), "--no-plots"}, dir / "full.log"), 0) << slurp(dir / "full.log");
+  ASSERT_EQ(run({"--scene", scene, "--out", out_arg(dir / "half"), "--no-plots", "--stop-at", stop_at}, dir / "half.log"), 130)
+      << slurp(dir / "half.log");
+  EXPECT_NE(slurp(dir / "half.log").find("resume with: simulate --resume " + (dir / "half").string()), std::string::npos);
+  EXPECT_NE(difference(dir / "full/series.h5", dir / "half/series.h5"), "") << "the stopped run already has everything";
+  ASSERT_EQ(run({"--resume", out_arg(dir / "half"), "--no-plots"}, dir / "resume.log"), 0) << slurp(dir / "resume.log");
+}
+
+}  // namespace
+
+TEST(Resume, DemOnlyRunResumedHalfWayIsBitForBit) {
+  const auto dir = fresh_dir("dem");
+  ASSERT_NO_FATAL_FAILURE(full_and_resumed(dir, dem_scene("0.4"), "0.2"));
+  EXPECT_EQ(difference(dir / "full/series.h5", dir / "half/series.h5"), "");
+  int frames = 0;
+  for (const auto& e : fs::directory_iterator(dir / "full"))
+    if (e.path().filename().string().rfind("particles_", 0) == 0) {
+      EXPECT_EQ(difference(e.path(), dir / "half" / e.path().filename()), "") << e.path();
+      ++frames;
+    }
+  EXPECT_EQ(frames, 5);  // t = 0, 0.1, ..., 0.4: frames after the checkpoint are written by the resumed run
+  fs::remove_all(dir);
+}
+
+TEST(Resume, PlainFluidRunResumedHalfWayIsBitForBitAndKeepsTwoCheckpoints) {
+  const auto dir = fresh_dir("fluid");
+  ASSERT_NO_FATAL_FAILURE(full_and_resumed(dir, fluid_scene("0.04", "\n[checkpoint]\ninterval = 0.008\n"), "0.02"));
+  EXPECT_EQ(difference(dir / "full/series.h5", dir / "half/series.h5"), "");
+  EXPECT_EQ(difference(dir / "full/profile.h5", dir / "half/profile.h5"), "");
+  EXPECT_EQ(io::list_checkpoints((dir / "full/checkpoints").string()).size(), 2u);
+  EXPECT_EQ(io::list_checkpoints((dir / "half/checkpoints").string()).size(), 2u);
+  fs::remove_all(dir);
+}
+
+TEST(Resume, RunKilledWithSigkillResumesFromItsLastCheckpoint) {
+  const auto dir = fresh_dir("sigkill");
+  std::ofstream(dir / "g.toml") << dem_scene("1.0", "\n[checkpoint]\ninterval = 0.1\n");
+  const std::string scene = (dir / "g.toml").string();
+  ASSERT_EQ(run({"--scene", scene, "--out", out_arg(dir / "full"), "--no-plots"}, dir / "full.log"), 0) << slurp(dir / "full.log");
+  const pid_t pid = spawn({"--scene", scene, "--out", out_arg(dir / "killed"), "--no-plots"}, dir / "killed.log");
+  const auto t0 = std::chrono::steady_clock::now();
+  while (io::list_checkpoints((dir / "killed/checkpoints").string()).size() < 2 &&
+         std::chrono::steady_clock::now() - t0 < std::chrono::seconds(60))
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  ::kill(pid, SIGKILL);
+  ASSERT_EQ(wait_exit(pid), -SIGKILL) << "the run ended before it could be killed: " << slurp(dir / "killed.log");
+  ASSERT_EQ(run({"--resume", out_arg(dir / "killed"), "--no-plots"}, dir / "resume.log"), 0) << slurp(dir / "resume.log");
+  EXPECT_NE(slurp(dir / "resume.log").find("resuming from"), std::string::npos);
+  EXPECT_EQ(difference(dir / "full/series.h5", dir / "killed/series.h5"), "");
+  fs::remove_all(dir);
+}
+
+TEST(Resume, SigtermWritesACheckpointAndSaysHowToResume) {
+  const auto dir = fresh_dir("sigterm");
+  std::ofstream(dir / "f.toml") << fluid_scene("20.0");
+  const pid_t pid = spawn({"--scene", (dir / "f.toml").string(), "--out", out_arg(dir / "out"), "--no-plots"}, dir / "run.log");
+  const auto t0 = std::chrono::steady_clock::now();
+  std::error_code ec;
+  while (!(fs::exists(dir / "out/series.h5", ec) && std::chrono::steady_clock::now() - t0 > std::chrono::milliseconds(500)))
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  ::kill(pid, SIGTERM);
+  ASSERT_EQ(wait_exit(pid), 130) << slurp(dir / "run.log");
+  const std::string log = slurp(dir / "run.log");
+  EXPECT_NE(log.find("resume with: simulate --resume " + (dir / "out").string()), std::string::npos) << log;
+  const auto ck = io::list_checkpoints((dir / "out/checkpoints").string());
+  ASSERT_EQ(ck.size(), 1u) << log;
+  io::CheckpointReader r(ck[0]);
+  const double t_stop = r.value<double>("run/time");
+  EXPECT_GT(t_stop, 0.0);
+  // The resumed run goes on from there (a short stretch: --stop-at)
+  ASSERT_EQ(run({"--resume", out_arg(dir / "out"), "--no-plots", "--stop-at", std::to_string(t_stop + 0.01)}, dir / "again.log"), 130)
+      << slurp(dir / "again.log");
+  const auto t = io::read_column((dir / "out/series.h5").string(), "time");
+  ASSERT_FALSE(t.empty());
+  EXPECT_GT(t.back(), t_stop);
+  fs::remove_all(dir);
+}
+
+TEST(Resume, OverlapWatchdogStopsTheRunWithADiagnosticCheckpoint) {
+  const auto dir = fresh_dir("overlap");
+  std::string soft = dem_scene("0.5");
+  replace(soft, "young_scale = 1e-3", "young_scale = 1e-8");  // far too soft: spheres sink into the bed
+  std::ofstream(dir / "soft.toml") << soft;
+  ASSERT_EQ(run({"--scene", (dir / "soft.toml").string(), "--out", out_arg(dir / "out"), "--no-plots"}, dir / "run.log"), 3);
+  const std::string log = slurp(dir / "run.log");
+  for (const char* s : {"watchdog: step ", "particle id ", "of the radius", "max_overlap = 0.25", "young_scale"})
+    EXPECT_NE(log.find(s), std::string::npos) << s << " missing in: " << log;
+  std::string diag;
+  for (const auto& e : fs::directory_iterator(dir / "out"))
+    if (e.path().filename().string().rfind("diagnostic_step_", 0) == 0) diag = e.path().string();
+  ASSERT_FALSE(diag.empty()) << log;
+  io::CheckpointReader r(diag);
+  EXPECT_GT(r.size("dem/particles/x"), 0u);
+  EXPECT_TRUE(io::list_checkpoints((dir / "out/checkpoints").string()).empty()) << "a diagnostic file is not for resuming";
+  fs::remove_all(dir);
+}
+
+TEST(Resume, FullDiskWhileCheckpointingIsAClearError) {
+  const auto dir = fresh_dir("disk");
+  std::ofstream(dir / "f.toml") << fluid_scene("0.04", "\n[checkpoint]\ninterval = 0.01\n");
+  // 192 KiB: the series fits, a checkpoint (about 0.5 MB of populations) does not
+  const std::string cmd = "bash -c 'ulimit -f 192; exec " + std::string(SIMULATE_EXE) + " --scene " + (dir / "f.toml").string() +
+                          " --out " + (dir / "out").string() + " --no-plots' > " + (dir / "log").string() + " 2>&1";
+  const int st = std::system(cmd.c_str());
+  ASSERT_TRUE(WIFEXITED(st)) << slurp(dir / "log");
+  EXPECT_EQ(WEXITSTATUS(st), 4) << slurp(dir / "log");
+  const std::string log = slurp(dir / "log");
+  EXPECT_NE(log.find("checkpoint"), std::string::npos) << log;
+  EXPECT_NE(log.find("disk full"), std::string::npos) << log;
+  for (const auto& e : fs::directory_iterator(dir / "out/checkpoints")) ADD_FAILURE() << "left behind: " << e.path();
+  EXPECT_FALSE(io::read_column((dir / "out/series.h5").string(), "time").empty());
+  fs::remove_all(dir);
+}
+
+TEST(Resume, ResumeWithoutACheckpointIsRefused) {
+  const auto dir = fresh_dir("none");
+  fs::create_directories(dir / "out");
+  EXPECT_EQ(run({"--resume", out_arg(dir / "out"), "--no-plots"}, dir / "log"), 2);
+  EXPECT_NE(slurp(dir / "log").find("no complete checkpoint"), std::string::npos) << slurp(dir / "log");
+  fs::remove_all(dir);
+}
