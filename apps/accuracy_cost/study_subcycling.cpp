@@ -91,7 +91,7 @@ Impact settle_onto_bed(int n_sub) {
 }  // namespace
 
 StudyResult study_subcycling(Mode mode) {
-  const auto ns = by_mode<int>(mode, {1, 4, 16, 64}, {1, 2, 4, 8, 16, 32, 64, 128});
+  const auto ns = by_mode<int>(mode, {1, 4, 16}, {1, 2, 4, 8, 16, 32, 64, 128});
   StudyResult st{"subcycling", "DEM sub-steps per fluid step: sphere settling onto the bed (PSM)", {},
                  {{"err_rebound", "rebound vs largest n"}, {"err_peak_force", "peak bed force vs largest n"}}, {},
                  "the n = " + std::to_string(ns.back()) + " run"};

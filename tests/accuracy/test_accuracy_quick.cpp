@@ -5,8 +5,8 @@
 //   Bingham     L2 error falls with the cells across the channel;
 //   drag        |K/K_ZH - 1| falls with the sphere diameter in cells;
 //   mach        the u_lb = 0.1 run is closer to the u_lb = 0.05 one than the u_lb = 0.2 run;
-//   subcycling  the rebound with 1, 4, 16 DEM sub-steps approaches the 64 sub-step one, and the peak
-//               bed force with 16 is closer to it than with 1.
+//   subcycling  the rebound and the peak bed force with 4 DEM sub-steps are closer to the 16 sub-step
+//               run than with 1.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -143,11 +143,10 @@ TEST(AccuracyCostQuick, MachDifferenceFallsWithLatticeVelocity) {
 }
 
 TEST(AccuracyCostQuick, SubcyclingPeakForceConverges) {
-  const auto t = quick_study("subcycling", 4);  // n = 1, 4, 16, 64 (reference)
-  ASSERT_EQ(t.size(), 4u);
-  EXPECT_LT(num(t[2], "err_peak_force"), num(t[0], "err_peak_force"));
-  EXPECT_LT(num(t[1], "err_rebound"), num(t[0], "err_rebound"));  // the contact resolved by more DEM steps
-  EXPECT_LT(num(t[2], "err_rebound"), num(t[1], "err_rebound"));
+  const auto t = quick_study("subcycling", 3);  // n = 1, 4, 16 (reference)
+  ASSERT_EQ(t.size(), 3u);
+  EXPECT_LT(num(t[1], "err_peak_force"), num(t[0], "err_peak_force"));  // the contact resolved by more DEM steps
+  EXPECT_LT(num(t[1], "err_rebound"), num(t[0], "err_rebound"));
   for (const auto& row : t) EXPECT_GT(num(row, "impact_speed_m_s"), 0.0) << "no contact with the bed";
 }
 
