@@ -5,25 +5,27 @@
 // Boundaries were applied beforehand by filling the ghost/solid source entries (periodic copy,
 // bounce-back), so the loop body has no flags and no branches. Cells are visited as spans of
 // consecutive fluid cells along x; every policy (collision, relaxation, force) is a template
-// parameter chosen once per scene.
+// parameter chosen once per scene. The common Newtonian case (BGK/TRT, ConstantOmega, NoForce or
+// UniformAcceleration) is handed to the specialised kernel of lbm/stream_collide_simd.hpp.
 #include <cstddef>
 #include <cstdint>
+#include <type_traits>
 #include <vector>
 
 #include <omp.h>
 
+#include "lbm/collision.hpp"
 #include "lbm/d3q19.hpp"
 #include "lbm/equilibrium.hpp"
+#include "lbm/forcing.hpp"
 #include "lbm/grid.hpp"
 #include "lbm/populations.hpp"
+#include "lbm/relaxation.hpp"
+#include "lbm/span.hpp"
+#include "lbm/stream_collide_simd.hpp"
 #include "lbm/streaming_store.hpp"
 
 namespace lbm {
-
-struct Span {
-  std::size_t start;   // linear index of the first cell
-  std::uint32_t length;
-};
 
 // One [Q][max_len] row buffer per thread, allocated once by the solver.
 template <class T>
@@ -43,9 +45,9 @@ struct RowScratch {
 };
 
 template <class T, class Collision, class Relax, class Force>
-void stream_collide(const Grid& g, const Populations<T>& src, Populations<T>& dst, const std::vector<Span>& spans,
-                    const Collision& col, const Relax& relax, const Force& force, RowScratch<T>& scratch,
-                    bool streaming_stores) {
+void stream_collide_generic(const Grid& g, const Populations<T>& src, Populations<T>& dst, const std::vector<Span>& spans,
+                            const Collision& col, const Relax& relax, const Force& force, RowScratch<T>& scratch,
+                            bool streaming_stores) {
   using namespace d3q19;
   const std::size_t nspans = spans.size();
 #pragma omp parallel
@@ -109,6 +111,18 @@ void stream_collide(const Grid& g, const Populations<T>& src, Populations<T>& ds
     }
     stream_fence();
   }
+}
+
+template <class T, class Collision, class Relax, class Force>
+void stream_collide(const Grid& g, const Populations<T>& src, Populations<T>& dst, const std::vector<Span>& spans,
+                    const Collision& col, const Relax& relax, const Force& force, RowScratch<T>& scratch,
+                    bool streaming_stores) {
+  if constexpr (std::is_same_v<Relax, ConstantOmega<T>> &&
+                (std::is_same_v<Collision, BGK> || std::is_same_v<Collision, TRT>) &&
+                (std::is_same_v<Force, NoForce<T>> || std::is_same_v<Force, UniformAcceleration<T>>))
+    stream_collide_simd(g, src, dst, spans, col, relax.omega, force, streaming_stores);
+  else
+    stream_collide_generic(g, src, dst, spans, col, relax, force, scratch, streaming_stores);
 }
 
 }  // namespace lbm

@@ -1,0 +1,137 @@
+#pragma once
+// Specialised pull stream-collide for the common Newtonian scene: BGK or TRT, one constant
+// relaxation rate, no force or a uniform acceleration. The same formulas as lbm::stream_collide
+// (moments, equilibrium_shifted, BGK/TRT collide) run on simd::Vec<T>, i.e. on a register of
+// consecutive cells along x at once: 19 unaligned row loads at x - c_i, the update in registers,
+// 19 register stores at x. With streaming stores a store fills a whole aligned register-width
+// (one cache line with AVX-512) of each output array, so no row buffer is needed; span ends that
+// do not fill a register take the scalar instantiation of the same update.
+#include <cstddef>
+#include <type_traits>
+#include <vector>
+
+#include "lbm/collision.hpp"
+#include "lbm/d3q19.hpp"
+#include "lbm/equilibrium.hpp"
+#include "lbm/forcing.hpp"
+#include "lbm/grid.hpp"
+#include "lbm/populations.hpp"
+#include "lbm/simd.hpp"
+#include "lbm/span.hpp"
+#include "lbm/streaming_store.hpp"
+
+namespace lbm {
+
+// Relaxation rates of the update, fixed for the whole scene.
+template <class T, class Collision>
+struct FixedRates {
+  T omega, omega_m;  // omega_m: TRT only
+  FixedRates(const Collision& col, T omega_p) : omega(omega_p), omega_m(omega_p) {
+    if constexpr (std::is_same_v<Collision, TRT>) omega_m = col.omega_minus(omega_p);
+  }
+};
+
+// One update of the cells s holds (one cell for U = T, a register of cells for U = simd::Vec<T>).
+template <class U, class T, class Collision, class Force>
+[[gnu::always_inline]] inline void update_cells(U* s, std::size_t cell, const FixedRates<T, Collision>& r,
+                                                const Force& force) {
+  U seq[d3q19::Q], j[3], u[3], drho;
+  moments(s, drho, j);
+  const U rho = U(1) + drho;
+  const U inv_rho = U(1) / rho;
+  if constexpr (Force::active) {
+    U F[3];
+    force(cell, rho, F);
+    u[0] = (j[0] + U(0.5) * F[0]) * inv_rho;
+    u[1] = (j[1] + U(0.5) * F[1]) * inv_rho;
+    u[2] = (j[2] + U(0.5) * F[2]) * inv_rho;
+    equilibrium_shifted(drho, rho, u, seq);
+    if constexpr (std::is_same_v<Collision, TRT>) TRT::collide(s, seq, U(r.omega), U(r.omega_m), u, F);
+    else BGK::collide(s, seq, U(r.omega), u, F);
+  } else {
+    u[0] = j[0] * inv_rho;
+    u[1] = j[1] * inv_rho;
+    u[2] = j[2] * inv_rho;
+    equilibrium_shifted(drho, rho, u, seq);
+    if constexpr (std::is_same_v<Collision, TRT>) TRT::collide_unforced(s, seq, U(r.omega), U(r.omega_m));
+    else BGK::collide_unforced(s, seq, U(r.omega));
+  }
+}
+
+// scalar: one cell; vector: unaligned register stores; stream: non-temporal register stores
+// (aligned to simd::bytes); stream_halves: two non-temporal half-register stores (aligned to half).
+enum class Store { scalar, vector, stream, stream_halves };
+
+// Pull, update and store the cells k (one, or a register's width) of a span whose 19 source rows
+// (already shifted by -c_i) and 19 destination rows start at rin[i], rout[i]; `cell` is the index of k.
+template <Store mode, class T, class Collision, class Force>
+[[gnu::always_inline]] inline void pull_update(const T* const* rin, T* const* rout, std::size_t k, std::size_t cell,
+                                               const FixedRates<T, Collision>& r, const Force& force) {
+  using U = std::conditional_t<mode == Store::scalar, T, simd::Vec<T>>;
+  U s[d3q19::Q];
+  for_q<d3q19::Q>([&](auto i) __attribute__((always_inline)) {
+    if constexpr (mode == Store::scalar) s[i] = rin[i][k];
+    else s[i] = U::load(rin[i] + k);
+  });
+  update_cells(s, cell, r, force);
+  for_q<d3q19::Q>([&](auto i) __attribute__((always_inline)) {
+    if constexpr (mode == Store::scalar) rout[i][k] = s[i];
+    else if constexpr (mode == Store::vector) s[i].store(rout[i] + k);
+    else if constexpr (mode == Store::stream) s[i].stream(rout[i] + k);
+    else s[i].stream_halves(rout[i] + k);
+  });
+}
+
+template <Store mode, class T, class Collision, class Force>
+void stream_collide_spans(const Grid& g, const Populations<T>& src, Populations<T>& dst, const std::vector<Span>& spans,
+                          const Collision& col, T omega, const Force& force) {
+  using namespace d3q19;
+  constexpr std::size_t W = std::size_t(simd::Vec<T>::width);
+  constexpr bool streaming = mode == Store::stream || mode == Store::stream_halves;
+  constexpr std::size_t align = mode == Store::stream_halves ? simd::bytes / 2 : simd::bytes;
+  const std::size_t nspans = spans.size();
+#pragma omp parallel
+  {
+    // Thread-private copies, so the compiler sees that the stores cannot change them.
+    const FixedRates<T, Collision> rates(col, omega);
+    const Force force_t = force;
+    std::ptrdiff_t pull[Q];
+    const T* rin[Q];
+    T* rout[Q];
+    for (int i = 0; i < Q; ++i) pull[i] = -g.offset(c[i][0], c[i][1], c[i][2]);
+#pragma omp for schedule(static)
+    for (std::size_t sp = 0; sp < nspans; ++sp) {
+      const std::size_t base = spans[sp].start, n = spans[sp].length;
+      for (int i = 0; i < Q; ++i) {
+        rin[i] = src[i] + (std::ptrdiff_t(base) + pull[i]);
+        rout[i] = dst[i] + base;
+      }
+      std::size_t k = 0;
+      if constexpr (streaming)  // scalar head up to alignment
+        for (; k < n && !simd::aligned(rout[0] + k, align); ++k)
+          pull_update<Store::scalar>(rin, rout, k, base + k, rates, force_t);
+      for (; k + W <= n; k += W) pull_update<mode>(rin, rout, k, base + k, rates, force_t);
+      for (; k < n; ++k) pull_update<Store::scalar>(rin, rout, k, base + k, rates, force_t);
+    }
+    if constexpr (streaming) stream_fence();
+  }
+}
+
+template <class T, class Collision, class Force>
+void stream_collide_simd(const Grid& g, const Populations<T>& src, Populations<T>& dst, const std::vector<Span>& spans,
+                         const Collision& col, T omega, const Force& force, bool streaming_stores) {
+  // Streaming stores need all 19 outputs aligned alike. Full-register stores where the rows' first
+  // cells (x = 1) are register-aligned, else half-register ones (no scalar head on every row).
+  std::size_t common = simd::bytes;
+  for (int i = 1; i < d3q19::Q; ++i)
+    while ((reinterpret_cast<std::uintptr_t>(dst[i]) - reinterpret_cast<std::uintptr_t>(dst[0])) % common != 0) common /= 2;
+  const T* row = dst[0] + g.index(1, 1, 1);
+  if (streaming_stores && common == simd::bytes && simd::aligned(row))
+    stream_collide_spans<Store::stream>(g, src, dst, spans, col, omega, force);
+  else if (streaming_stores && common >= simd::bytes / 2 && simd::Vec<T>::has_stream_halves)
+    stream_collide_spans<Store::stream_halves>(g, src, dst, spans, col, omega, force);
+  else
+    stream_collide_spans<Store::vector>(g, src, dst, spans, col, omega, force);
+}
+
+}  // namespace lbm
