@@ -32,7 +32,9 @@ std::string trade(const Row& a, const Row& b, const ErrorColumn& e) {
   }
   o << ", " << e.label << " " << fmt(ea) << " -> " << fmt(eb) << " (x" << fmt(eb / ea, 3) << ")";
   const bool better = eb < ea, dearer = tb > ta;
-  if (better && dearer && ea / eb > 1.01)
+  if (better && dearer && ea / eb < 1.1)
+    o << ": the error has stopped falling; refining further does not pay.";
+  else if (better && dearer)
     o << ": each halving of the error costs x" << fmt(std::pow(2.0, std::log(tb / ta) / std::log(ea / eb)), 2) << " in time.";
   else if (better && !dearer)
     o << ": more accurate and not slower.";
@@ -45,13 +47,13 @@ std::string trade(const Row& a, const Row& b, const ErrorColumn& e) {
 
 std::string table(const StudyResult& s) {
   std::ostringstream o;
-  o << "| setting |";
+  o << "| setting | group |";
   for (const auto& e : s.errors) o << ' ' << e.label << " |";
-  o << " wall [s] | memory [MB] | threads/cores | load (1 min) |\n|---|";
+  o << " wall [s] | memory [MB] | threads/cores | load (1 min) |\n|---|---|";
   for (std::size_t k = 0; k < s.errors.size(); ++k) o << "---|";
   o << "---|---|---|---|\n";
   for (const auto& r : s.rows) {
-    o << "| " << r.setting << " |";
+    o << "| " << r.setting << " | " << r.group << " |";
     for (const auto& e : s.errors) o << ' ' << (std::isfinite(r.get(e.name)) ? fmt(r.get(e.name)) : "(reference)") << " |";
     o << ' ' << fmt(r.cost.wall_s) << " | " << fmt(r.cost.memory_bytes / 1e6, 3) << " | " << r.cost.threads << '/' << r.cost.cores
       << " | " << fmt(r.cost.load_1min, 2) << " |\n";
@@ -71,6 +73,12 @@ std::string cheapest_near_best(const StudyResult& s, const std::string& group) {
   for (const Row* r : rows)
     if (!std::isfinite(r->get(e.name))) best = r;  // the reference run
   const bool self = best != nullptr;
+  if (self) {  // a self-convergence measure: settings of the reference's own group only
+    std::vector<const Row*> same;
+    for (const Row* r : rows)
+      if (r->group == best->group) same.push_back(r);
+    rows.swap(same);
+  }
   for (const Row* r : rows)
     if (!self && std::isfinite(r->get(e.name)) && (!best || r->get(e.name) < best->get(e.name))) best = r;
   if (!best) return "";

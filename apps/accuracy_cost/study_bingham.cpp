@@ -101,7 +101,7 @@ StudyResult study_bingham(Mode mode) {
                           std::to_string(cells.front()) + "-" + std::to_string(cells.back()) + "): " +
                           fmt(log_log_slope(h, e), 2) + "; between the two finest: " +
                           fmt(std::log(e[e.size() - 2] / e.back()) / std::log(h[h.size() - 2] / h.back()), 2) +
-                          " (a floor of the bi-viscous cap shows as an order falling towards 0).");
+                          " (an order falling towards 0 marks an error floor, e.g. of the bi-viscous cap at 100 mu_p).");
   }
   return st;
 }
