@@ -1,5 +1,7 @@
 #pragma once
-// One coupled LBM-DEM step (DESIGN section 3; issue 6), driven by the Simulation:
+// One coupled LBM-DEM step (DESIGN section 3; issue 6), driven by the Simulation. `Fluid` is
+// lbm::FluidSolver<T> or lbm::FreeSurfaceSolver<T, Relax> (both offer attach_coverage, fluid_spans,
+// fluid_density, has_rheology_fields and the per-cell setters the fines model calls):
 //   coverage  particles -> per-cell solid moments (PSM)                         coupling/psm/
 //   fluid     FluidSolver::step(): plain kernel on uncovered spans, PSM kernel on covered ones
 //   forces    kernel outputs -> hydrodynamic force/torque per particle (SI) -> Particles::ext_force,
@@ -7,7 +9,8 @@
 //   dem       n_sub DEM steps of dt_fluid / n_sub (n_sub from the two time steps, or fixed)
 //   fines     breakage events -> fines volume -> rho_f, mu_f per cell (Eq. 1-3)  coupling/fines/
 //
-//   coupling::CoupledStep<double> cs(fluid, dem, units, params);   // attaches the coverage
+//   coupling::CoupledStep<double> cs(fluid, dem, units, params);   // plain core; attaches the coverage
+//   coupling::CoupledStepT<lbm::FreeSurfaceSolver<T, R>> cs(...);   // free surface
 //   for (...) cs.step();                                          // or the stages one by one
 //   cs.times();                                                   // wall time per stage
 //
@@ -45,13 +48,13 @@ struct StageTimes {
 // Number of DEM sub-steps per fluid step: fixed (> 0) or the fewest that keep dt_dem <= dt_max.
 int dem_substeps(double dt_fluid, double dt_dem_max, int fixed);
 
-template <class T>
-class CoupledStep {
+template <class Fluid>
+class CoupledStepT {
  public:
-  CoupledStep(lbm::FluidSolver<T>& fluid, dem::System& dem, const lbm::UnitConverter& units, const CouplingParams& p);
-  ~CoupledStep() { fluid_.attach_coverage(nullptr); }
-  CoupledStep(const CoupledStep&) = delete;
-  CoupledStep& operator=(const CoupledStep&) = delete;
+  CoupledStepT(Fluid& fluid, dem::System& dem, const lbm::UnitConverter& units, const CouplingParams& p);
+  ~CoupledStepT() { fluid_.attach_coverage(nullptr); }
+  CoupledStepT(const CoupledStepT&) = delete;
+  CoupledStepT& operator=(const CoupledStepT&) = delete;
 
   void step();
   // the stages of step(), in order
@@ -73,7 +76,7 @@ class CoupledStep {
 
  private:
   void choose_substeps();
-  lbm::FluidSolver<T>& fluid_;
+  Fluid& fluid_;
   dem::System& dem_;
   lbm::UnitConverter units_;
   CouplingParams p_;
@@ -85,7 +88,13 @@ class CoupledStep {
   StageTimes times_;
 };
 
-extern template class CoupledStep<float>;
-extern template class CoupledStep<double>;
+// The plain fluid core coupled to the DEM (instantiated in coupled_step.cpp).
+template <class T>
+using CoupledStep = CoupledStepT<lbm::FluidSolver<T>>;
+
+extern template class CoupledStepT<lbm::FluidSolver<float>>;
+extern template class CoupledStepT<lbm::FluidSolver<double>>;
 
 }  // namespace coupling
+
+#include "coupling/coupled_step_impl.hpp"

@@ -168,6 +168,12 @@ Scene parse_scene(const SceneReader& reader) {
   } else if (root.has("particles")) {
     root.fail("particles", "given, but effects.particles = false; remove the table or enable the particles");
   }
+  if (s.effects.particles && s.effects.fluid) {
+    s.coupling = read_coupling(root.optional_table("coupling"), root.optional_table("fines"), s.effects.fines);
+  } else {
+    if (root.has("coupling")) root.fail("coupling", "given, but the scene does not couple a fluid with particles");
+    if (root.has("fines")) root.fail("fines", "given, but the scene does not couple a fluid with particles");
+  }
 
   const Table tm = root.table("time");
   s.time.end = tm.number("end", positive, "s");

@@ -10,6 +10,7 @@
 
 #include "coupling/scene_reader.hpp"
 #include "coupling/scene_checkpoint.hpp"
+#include "coupling/scene_coupling.hpp"
 #include "coupling/scene_free_surface.hpp"
 #include "coupling/scene_rheology.hpp"
 
@@ -119,6 +120,7 @@ struct Scene {
   ParticleSet particles;
   Output output;
   Watchdog watchdog;
+  CouplingSI coupling;                 // [coupling] and [fines] (coupling/scene_coupling.hpp)
   CheckpointOptions checkpoint;        // [checkpoint] (coupling/scene_checkpoint.hpp)
   std::array<int, 3> cells() const;    // lattice cells along x, y, z
 };

@@ -1,5 +1,7 @@
 #include "coupling/scene_coupling.hpp"
 
+#include "coupling/coupled_step.hpp"
+
 namespace scene {
 
 CouplingSI read_coupling(const std::optional<Table>& coupling, const std::optional<Table>& fines,

@@ -16,8 +16,11 @@
 #include <optional>
 #include <string>
 
-#include "coupling/coupled_step.hpp"
 #include "coupling/scene_reader.hpp"
+
+namespace coupling {
+struct CouplingParams;
+}  // namespace coupling
 
 namespace scene {
 

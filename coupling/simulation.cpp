@@ -5,6 +5,8 @@
 #include <sstream>
 
 #include "coupling/dem_setup.hpp"
+#include "coupling/fluid_run.hpp"
+#include "coupling/free_surface_run.hpp"
 #include "coupling/overlap_watchdog.hpp"
 #include "dem/system_state.hpp"
 #include "io/state_archive.hpp"
@@ -22,25 +24,18 @@ namespace {
                         " is not available in this version of the engine; remove it from the scene (see README, status)");
 }
 
+// Density of the breakable material (rho_s of Eq. 2 by default), or 0 without one.
+double breakable_density(const dem::System& d) {
+  for (const auto& m : d.materials())
+    if (m.name == "breakable") return m.density;
+  return 0.0;
+}
+
 // Face walls keep fixed ids 0..5 so records name them; obstacles follow.
 const char* kFaceNames[6] = {"x_min", "x_max", "y_min", "y_max", "bed", "lid"};
 
 }  // namespace
 
-struct Simulation::FluidRun {
-  virtual ~FluidRun() = default;
-  virtual void step() = 0;
-  virtual long steps() const = 0;
-  virtual std::size_t cells() const = 0;
-  virtual std::size_t memory() const = 0;
-  virtual double mass() const = 0;
-  virtual lbm::RheologyStats rheology() const = 0;
-  virtual void fill(Record& r, const lbm::UnitConverter& uc, int walls) const = 0;
-  virtual Profile profile(const lbm::UnitConverter& uc) const = 0;
-  virtual FluidFrame frame(const lbm::UnitConverter&) const { return {}; }
-  virtual void save(io::StateWriter&) const { throw SimulationError("checkpoints of this fluid are not available yet"); }
-  virtual void restore(const io::StateReader&) { throw SimulationError("checkpoints of this fluid are not available yet"); }
-};
 
 template <class T>
 struct Simulation::FluidRunT final : Simulation::FluidRun {
@@ -119,97 +114,13 @@ struct Simulation::FluidRunT final : Simulation::FluidRun {
   }
 };
 
-// The free-surface fluid (lbm/free_surface/): only liquid and interface cells are counted and
-// checked; gas costs nothing. Relax is the Newtonian or the Smagorinsky provider.
-template <class T, class Relax>
-struct FreeSurfaceRunT final : Simulation::FluidRun {
-  lbm::FreeSurfaceSolver<T, Relax> solver;
-  double rho_ref;
-  int walls;
-  FreeSurfaceRunT(lbm::Geometry g, const lbm::FreeSurfaceParams& p, Relax r, double rho, int nwalls)
-      : solver(std::move(g), p, r), rho_ref(rho), walls(nwalls) {}
-  void step() override { solver.step(); }
-  long steps() const override { return solver.steps_done(); }
-  std::size_t cells() const override { return solver.active_cells(); }
-  std::size_t memory() const override { return solver.grid().cells() * (2 * 19 * sizeof(T) + 24); }
-  double mass() const override { return solver.total_mass(); }
-  lbm::RheologyStats rheology() const override { return {}; }
-
-  void fill(Record& r, const lbm::UnitConverter& uc, int nwalls) const override {
-    double ke = 0, ux = 0, umax = 0, front = 0;
-    std::size_t n = 0, bad = 0;
-    std::array<int, 3> where{0, 0, 0};
-    solver.for_each_active([&](std::size_t c, int x, int y, int z) {
-      const double rho = solver.density(c);
-      const auto u = solver.velocity(c);
-      const double s2 = u[0] * u[0] + u[1] * u[1] + u[2] * u[2];
-      if (!std::isfinite(rho) || !std::isfinite(s2) || rho <= 0 || s2 > 0.3 * 0.3) {
-        if (!bad++) where = {x, y, z};
-        return;
-      }
-      const double eps = std::clamp(solver.fill(c), 0.0, 1.0);
-      ke += 0.5 * rho * eps * s2;
-      ux += u[0];
-      umax = std::max(umax, std::sqrt(s2));
-      if (eps >= 0.5) front = std::max(front, double(x) - 0.5);
-      ++n;
-    });
-    if (bad) {
-      std::ostringstream o;
-      o << "watchdog: step " << solver.steps_done() << ": " << bad << " liquid/interface cells non-finite, non-positive density "
-        << "or lattice speed > 0.3; first at cell (" << where[0] << "," << where[1] << "," << where[2]
-        << "). Likely cause: the flow is faster than time.max_velocity assumed, or under-resolved shear "
-           "(effects.turbulence = \"smagorinsky\")";
-      throw WatchdogError(o.str());
-    }
-    const double dv = uc.dx() * uc.dx() * uc.dx();
-    r.kinetic_energy = ke * rho_ref * dv * std::pow(uc.dx() / uc.dt(), 2);
-    r.mean_velocity_x = n ? uc.velocity_to_si(ux / double(n)) : 0.0;
-    r.max_speed = uc.velocity_to_si(umax);
-    r.front_x_liquid = uc.length_to_si(front);
-    r.wall_forces.resize(nwalls);
-    for (int w = 0; w < nwalls && w < solver.geometry().wall_count(); ++w) {
-      const auto f = solver.wall_force(w);
-      r.wall_forces[w] = {uc.force_to_si(f[0]), uc.force_to_si(f[1]), uc.force_to_si(f[2])};
-    }
-  }
-
-  FluidFrame frame(const lbm::UnitConverter& uc) const override {
-    FluidFrame f;
-    f.dx = uc.dx();
-    f.origin = {0.5 * uc.dx(), 0.5 * uc.dx(), 0.5 * uc.dx()};  // centre of cell 1; walls at 0
-    solver.for_each_active([&](std::size_t c, int x, int y, int z) {
-      f.ijk.push_back({x - 1, y - 1, z - 1});
-      f.fill.push_back(float(std::clamp(solver.fill(c), 0.0, 1.0)));
-      const auto u = solver.velocity(c);
-      f.velocity.push_back({float(uc.velocity_to_si(u[0])), float(uc.velocity_to_si(u[1])), float(uc.velocity_to_si(u[2]))});
-      f.density.push_back(float(uc.density_to_si(solver.density(c))));
-    });
-    return f;
-  }
-
-  Profile profile(const lbm::UnitConverter& uc) const override {
-    const lbm::Grid& g = solver.grid();
-    std::vector<double> sum(g.nz, 0.0);
-    std::vector<int> cnt(g.nz, 0);
-    solver.for_each_active([&](std::size_t c, int, int, int z) {
-      sum[z - 1] += solver.velocity(c)[0];
-      ++cnt[z - 1];
-    });
-    Profile p;
-    for (int z = 1; z <= g.nz; ++z) {
-      p.z.push_back(uc.length_to_si(z - 0.5));
-      p.u_x.push_back(cnt[z - 1] ? uc.velocity_to_si(sum[z - 1] / cnt[z - 1]) : 0.0);
-    }
-    return p;
-  }
-};
-
 Simulation::Simulation(const scene::Scene& s) : scene_(s) {
   const auto& e = s.effects;
   if (e.free_surface && e.rheology != "newtonian")
     unavailable(s, "effects.rheology", "rheology = \"" + e.rheology + "\" with the free surface");
-  if (e.fluid && e.particles) unavailable(s, "effects.particles", "particles = true together with the fluid (PSM coupling)");
+  if (e.fluid && e.particles && !e.free_surface)
+    unavailable(s, "effects.particles", "particles = true with the fluid but without effects.free_surface (PSM in the plain core: "
+                                        "coupling/coupled_step.hpp, not assembled here)");
 
   scene::check_size(s, 16e9);  // before anything is allocated
   if (e.particles) {
@@ -282,30 +193,17 @@ Simulation::Simulation(const scene::Scene& s) : scene_(s) {
     fp.reconstruction = s.free_surface.reconstruction;
     fp.hysteresis = s.free_surface.hysteresis;
     fp.isolated_fill = s.free_surface.isolated_fill;
-    const double dx = s.domain.dx;
-    auto liquid_init = [&](int x, int y, int z, double& fill, double& rho, std::array<double, 3>& u) {
-      const double c[3] = {(x - 0.5) * dx, (y - 0.5) * dx, (z - 0.5) * dx};
-      fill = 0.0;
-      for (const auto& b : s.fluid.liquid)
-        if (c[0] > b[0][0] && c[0] < b[1][0] && c[1] > b[0][1] && c[1] < b[1][1] && c[2] > b[0][2] && c[2] < b[1][2]) fill = 1.0;
-      rho = 1.0;
-      u = fill > 0 ? u0 : std::array<double, 3>{0.0, 0.0, 0.0};
-    };
-    const int nw = int(wall_names_.size());
-    auto make = [&](auto tag, auto relax) {
-      using T = decltype(tag);
-      auto run = std::make_unique<FreeSurfaceRunT<T, decltype(relax)>>(std::move(geo), fp, relax, s.fluid.density, nw);
-      run->solver.initialize(liquid_init);
-      fluid_ = std::move(run);
-    };
-    const double cs = s.rheology.smagorinsky_constant;
-    if (s.collision.precision == "float") {
-      if (s.rheology.smagorinsky) make(float{}, lbm::make_smagorinsky<float>(fp.tau, cs));
-      else make(float{}, lbm::ConstantOmega<float>{float(1.0 / fp.tau)});
-    } else {
-      if (s.rheology.smagorinsky) make(double{}, lbm::make_smagorinsky<double>(fp.tau, cs));
-      else make(double{}, lbm::ConstantOmega<double>{1.0 / fp.tau});
+    FreeSurfaceRunSpec spec;
+    spec.scene = &s;
+    spec.units = units_.get();
+    spec.params = fp;
+    spec.walls = int(wall_names_.size());
+    if (dem_) {
+      spec.dem = dem_.get();
+      spec.coupling = scene::coupling_params(s.coupling, s.fluid.density, breakable_density(*dem_));
+      if (!(spec.coupling.dem_dt_max > 0.0)) spec.coupling.dem_dt_max = dem_dt_;  // the scene's DEM step at most
     }
+    fluid_ = make_free_surface_run(std::move(geo), spec);
   } else if (s.collision.precision == "float") {
     auto run = std::make_unique<FluidRunT<float>>(std::move(geo), p, s.fluid.density);
     init(run);
@@ -327,7 +225,7 @@ std::size_t Simulation::memory_bytes() const { return fluid_ ? fluid_->memory() 
 
 void Simulation::step() {
   if (fluid_) {
-    fluid_->step();
+    fluid_->step();  // coupled: also the sub-cycled DEM steps and the fines
   } else {
     dem_->step(dem_dt_);
     ++dem_steps_;
@@ -357,7 +255,10 @@ Record Simulation::record() const {
   }
   if (dem_) {
     const auto& P = dem_->particles();
-    for (const auto& w : dem_->walls()) r.solid_wall_forces.push_back({w.force.x, w.force.y, w.force.z});
+    for (const auto& w : dem_->walls()) {
+      r.solid_wall_forces.push_back({w.force.x, w.force.y, w.force.z});
+      r.solid_wall_impulses.push_back({w.impulse.x, w.impulse.y, w.impulse.z});
+    }
     r.kinetic_energy_solid = dem_->kinetic_energy();
     r.particles = double(P.size());
     r.broken_volume = dem_->broken_volume();
@@ -397,6 +298,28 @@ void Simulation::restore_state(const io::StateReader& r) {
   if (r.value<std::int64_t>("simulation/steps_done") != steps_done())
     throw SimulationError("checkpoint: restored step count differs from the stored one (damaged checkpoint)");
 }
+
+Simulation::Depth Simulation::flow_depth(double x) const {
+  Depth d;
+  if (fluid_ && has_free_surface()) d.liquid = fluid_->liquid_depth(int(std::floor(x / units_->dx())) + 1, *units_);
+  if (dem_) {
+    const auto& P = dem_->particles();
+    double rmax = 0;
+    for (std::size_t i = 0; i < P.size(); ++i) rmax = std::max(rmax, P.radius[i]);
+    std::vector<double> top;
+    for (std::size_t i = 0; i < P.size(); ++i)
+      if (std::fabs(P.x[i].x - x) <= rmax) top.push_back(P.x[i].z + P.radius[i]);
+    if (!top.empty()) {
+      const std::size_t k = top.size() - 1 - top.size() / 10;  // the 90th percentile
+      std::nth_element(top.begin(), top.begin() + std::ptrdiff_t(k), top.end());
+      d.granular = top[k];
+    }
+  }
+  return d;
+}
+
+bool Simulation::couples_particles() const { return fluid_ && fluid_->couples_particles(); }
+StageTimes Simulation::stage_times() const { return fluid_ ? fluid_->stage_times() : StageTimes{}; }
 
 Profile Simulation::profile() const { return fluid_ ? fluid_->profile(*units_) : Profile{}; }
 

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "coupling/coupled_step.hpp"
 #include "coupling/scene.hpp"
 #include "dem/dem_system.hpp"
 #include "lbm/units.hpp"
@@ -39,11 +40,15 @@ struct Record {
   std::vector<std::array<double, 3>> wall_forces;  // N, fluid on each wall
   // Particles (when enabled): solid load on each DEM wall, counts, front
   std::vector<std::array<double, 3>> solid_wall_forces;  // N
+  std::vector<std::array<double, 3>> solid_wall_impulses;  // N s, time integral of the above since t = 0
   double kinetic_energy_solid = 0;       // J
   double particles = 0, broken = 0;
   double broken_volume = 0, solid_volume = 0;  // m^3
   double front_x = 0;                    // m, largest particle x (the granular front)
   double front_x_liquid = 0;             // m, free surface: farthest cell centre with fill >= 1/2
+  // Fines (coupled free surface with effects.fines): volume in the fluid, mean/max v over the cells
+  // holding fines, and their count
+  double fines_volume = 0, fines_mean_v = 0, fines_max_v = 0, fines_cells = 0;
 };
 
 struct ParticleFrame {                   // one snapshot of the particles, SI
@@ -55,7 +60,8 @@ struct FluidFrame {
   double dx = 0;
   std::array<double, 3> origin{};
   std::vector<std::array<int, 3>> ijk;
-  std::vector<float> fill, density;            // -, kg/m^3
+  std::vector<float> fill, density;            // -, kg/m^3 (rho_f of the cell, with its fines)
+  std::vector<float> fines, solid;             // fines fraction v, PSM solid fraction E (coupled runs only)
   std::vector<std::array<float, 3>> velocity;  // m/s
 };
 
@@ -75,6 +81,7 @@ class Simulation {
   const std::vector<std::string>& solid_wall_names() const { return solid_wall_names_; }  // DEM walls
   bool has_fluid() const { return bool(fluid_); }
   bool has_particles() const { return bool(dem_); }
+  const dem::System* dem_system() const { return dem_.get(); }  // nullptr without particles
   const std::string& packing_report() const { return packing_report_; }
   double dem_dt() const { return dem_dt_; }
   long total_steps() const { return total_steps_; }
@@ -93,6 +100,16 @@ class Simulation {
   Profile profile() const;
   ParticleFrame particle_frame() const;
   bool has_free_surface() const { return scene_.effects.free_surface && fluid_; }
+  // Flow depth [m] at the channel position x (normal to the bed, mean over the width): the
+  // liquid's (sum of fill over the column, free surface only) and the particles' (top of the
+  // highest 10% of the spheres within half a coarse diameter of x); 0 where there is none.
+  struct Depth {
+    double liquid = 0, granular = 0;
+    double mixture() const { return liquid > granular ? liquid : granular; }
+  };
+  Depth flow_depth(double x) const;
+  bool couples_particles() const;         // fluid and particles coupled (PSM)
+  StageTimes stage_times() const;         // wall time per stage of the coupled step
   FluidFrame fluid_frame() const;        // empty unless has_free_surface()
 
  private:

@@ -14,6 +14,7 @@ FinesModel::FinesModel(const lbm::Geometry& geometry, const std::vector<lbm::Spa
   if (!(p_.rho_ff > 0.0) || !(p_.rho_s > 0.0)) throw std::invalid_argument("fines: densities must be positive");
   if (p_.seed_block < 1) throw std::invalid_argument("fines: seed_block must be >= 1");
   vf_.assign(grid_.cells(), 0.0);
+  v_.assign(grid_.cells(), 0.0);
   efrac_.assign(grid_.cells(), 0.0);
   if (p_.mode == Mode::seed) {
     const int b = p_.seed_block;
@@ -42,7 +43,7 @@ void FinesModel::add_broken(double volume, const dem::Vec3& x) {
 
 // Transport: each broken particle's volume goes to the fluid cells its sphere overlaps, in
 // proportion to the overlap (normalised, so exactly its volume is placed).
-void FinesModel::deposit_pending() {
+void FinesModel::deposit_pending(const std::function<bool(std::size_t)>& holds_fluid) {
   if (pending_events_.empty()) return;
   const int n[3] = {grid_.nx, grid_.ny, grid_.nz};
   const auto& per = geo_.periodic();
@@ -71,7 +72,7 @@ void FinesModel::deposit_pending() {
             for (int a = 0; a < 3; ++a)
               if (per[a]) q[a] = ((q[a] - 1) % n[a] + n[a]) % n[a] + 1;
             const std::size_t c = grid_.index(q[0], q[1], q[2]);
-            if (geo_.wall(c) != lbm::Geometry::kFluid) continue;
+            if (geo_.wall(c) != lbm::Geometry::kFluid || !holds_fluid(c)) continue;
             if (pass == 0) wsum += w;
             else vf_[c] += (vol / cell_volume_) * (w / wsum);
           }
@@ -90,11 +91,7 @@ double FinesModel::fines_volume() const {
   return s * cell_volume_ + pending_;
 }
 
-double FinesModel::fraction(std::size_t cell) const {
-  if (vf_.empty()) return 0.0;
-  const double f = vf_[cell], fl = 1.0 - efrac_[cell];
-  return f > 0.0 ? f / (f + fl) : 0.0;
-}
+double FinesModel::fraction(std::size_t cell) const { return v_.empty() ? 0.0 : v_[cell]; }
 
 FinesStats FinesModel::stats() const {
   FinesStats st;

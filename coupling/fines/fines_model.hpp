@@ -20,12 +20,18 @@
 //              phi_i(x) = f_i(x) - f_ibar(x + c_i) (the mass the next streaming moves from x to
 //              x + c_i), upwind: dV = phi C_upwind with C = V_fines/rho per unit lattice mass; a
 //              broken particle's volume is deposited on the fluid cells its sphere overlaps.
+//              With the free surface the flux is the solver's own mass exchange (link weight 1,
+//              (eps_x + eps_n)/2 between interface cells, 0 to gas and walls; concentration per unit
+//              of the cell's mass m), V_fluid,k = (1 - E_k) phi_k dx^3 with phi the fluid share (1
+//              liquid, fill interface), and a cell that empties hands its fines to its fluid
+//              neighbours: fines go where the liquid goes.
 // Fines volume is conserved to round-off in every mode: fines() + the volume of unbroken
 // breakable particles is constant (tests/psm).
 #include <array>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include "dem/vec3.hpp"
@@ -87,7 +93,7 @@ class FinesModel {
   void push(Fluid& fluid, std::size_t cell, double v);
   template <class Fluid>
   void transport(Fluid& fluid);
-  void deposit_pending();
+  void deposit_pending(const std::function<bool(std::size_t)>& holds_fluid);
 
   const lbm::Geometry& geo_;
   lbm::Grid grid_;
@@ -96,6 +102,7 @@ class FinesModel {
   FinesParams p_;
   double cell_volume_;                 // dx^3
   std::vector<double> vf_;             // fines volume per cell, in cell volumes
+  std::vector<double> v_;              // fines fraction v per cell (Eq. 1) as last pushed
   std::vector<double> efrac_;          // solid fraction E of the last coverage, per cell
   std::vector<double> vnew_, scale_;   // transport scratch
   std::vector<std::size_t> seeded_, seeded_now_;   // seed: cells of the last / current region
@@ -105,6 +112,7 @@ class FinesModel {
   std::vector<std::pair<double, dem::Vec3>> pending_events_;
   double pending_ = 0;                 // seed: total broken volume, m^3, all re-spread each step
   double broken_ = 0;
+  std::size_t stranded_moves_ = 0;     // free surface: fines handed on by cells that emptied
 };
 
 }  // namespace coupling::fines

@@ -1,6 +1,7 @@
 #pragma once
 // Template members of coupling::fines::FinesModel (included by fines_model.hpp).
 #include <algorithm>
+#include <functional>
 #include <stdexcept>
 
 #include "coupling/psm/overlap.hpp"
@@ -8,10 +9,42 @@
 
 namespace coupling::fines {
 
+// Hooks a fluid may offer (the free surface does, lbm/free_surface/free_surface_solver.hpp); the
+// plain core's defaults: every link carries its full mass flux, a cell's mass is the sum of its
+// populations, every cell holds fluid and all of its volume is fluid.
+namespace hooks {
+template <class Fluid>
+double link_weight(const Fluid& f, std::size_t cell, std::size_t nb) {
+  if constexpr (requires { f.link_weight(cell, nb); }) return f.link_weight(cell, nb);
+  else return 1.0;
+}
+template <class Fluid>
+double cell_mass(const Fluid& f, std::size_t cell) {
+  if constexpr (requires { f.cell_mass(cell); }) {
+    return f.cell_mass(cell);
+  } else {
+    double r = 0.0;
+    for (int i = 0; i < lbm::d3q19::Q; ++i) r += f.population(i, cell);
+    return r;
+  }
+}
+template <class Fluid>
+bool holds_fluid(const Fluid& f, std::size_t cell) {
+  if constexpr (requires { f.holds_fluid(cell); }) return f.holds_fluid(cell);
+  else return true;
+}
+template <class Fluid>
+double fluid_share(const Fluid& f, std::size_t cell) {
+  if constexpr (requires { f.fluid_share(cell); }) return f.fluid_share(cell);
+  else return 1.0;
+}
+}  // namespace hooks
+
 template <class Fluid>
 void FinesModel::push(Fluid& fluid, std::size_t cell, double v) {
   // Eq. 2-3 for a cell holding fines; a cell without fines is the original fluid (M = 1 exactly,
   // although Eq. 3 at v = 0 reads 1.00273: docs/fines.md)
+  v_[cell] = v;
   fluid.set_fluid_density(cell, units_.density_to_lattice(mixture_density(v, p_.rho_s, p_.rho_ff)));
   fluid.set_viscosity_multiplier(cell, v > 0.0 ? viscosity_ratio(v) : 1.0);
 }
@@ -30,7 +63,7 @@ void FinesModel::update(const lbm::psm::SolidCoverage& cov, Fluid& fluid) {
       covered_prev_.push_back(sp.start + k);
     }
   if (p_.mode == Mode::transport) {
-    deposit_pending();
+    deposit_pending([&fluid](std::size_t c) { return hooks::holds_fluid(fluid, c); });
     transport(fluid);
     return;
   }
@@ -101,10 +134,11 @@ void FinesModel::transport(Fluid& fluid) {
     }
     return false;
   };
-  auto rho_of = [&](std::size_t cell) {
-    double r = 0.0;
-    for (int i = 0; i < Q; ++i) r += fluid.population(i, cell);
-    return r;
+  // net mass flux x -> x + c_i of the coming streaming step (weighted like the free surface's
+  // mass exchange): phi_i = w (f_i(x) - f_ibar(x + c_i)), antisymmetric over the link
+  auto flux = [&](std::size_t cell, int i, std::size_t n) {
+    const double w = hooks::link_weight(fluid, cell, n);
+    return w == 0.0 ? 0.0 : w * (fluid.population(i, cell) - fluid.population(opp[i], n));
   };
   const std::size_t ns = spans_.size();
   // pass 1: concentration per unit mass and the outflow limiter of each cell holding fines
@@ -114,12 +148,14 @@ void FinesModel::transport(Fluid& fluid) {
       const std::size_t cell = spans_[s].start + k;
       scale_[cell] = 0.0;
       if (!(vf_[cell] > 0.0)) continue;
-      const double conc = vf_[cell] / rho_of(cell);
+      const double mass = hooks::cell_mass(fluid, cell);
+      if (!(mass > 0.0)) continue;  // no fluid here (free surface): nothing flows out
+      const double conc = vf_[cell] / mass;
       double out = 0.0;
       for (int i = 1; i < Q; ++i) {
         const std::ptrdiff_t n = resolve(cell + off[i]);
         if (n < 0) continue;
-        const double phi = fluid.population(i, cell) - fluid.population(opp[i], std::size_t(n));
+        const double phi = flux(cell, i, std::size_t(n));
         if (phi > 0.0) out += phi * conc;
       }
       const double lim = out > vf_[cell] ? vf_[cell] / out : 1.0;
@@ -136,7 +172,7 @@ void FinesModel::transport(Fluid& fluid) {
       for (int i = 1; i < Q; ++i) {
         const std::ptrdiff_t n = resolve(cell + off[i]);
         if (n < 0) continue;
-        const double phi = fluid.population(i, cell) - fluid.population(opp[i], std::size_t(n));
+        const double phi = flux(cell, i, std::size_t(n));
         if (phi > 0.0) d -= phi * scale_[cell];
         else if (phi < 0.0) d += (-phi) * scale_[std::size_t(n)];
       }
@@ -147,9 +183,32 @@ void FinesModel::transport(Fluid& fluid) {
     for (std::uint32_t k = 0; k < spans_[s].length; ++k) {
       const std::size_t cell = spans_[s].start + k;
       const bool changed = vnew_[cell] != vf_[cell] || vf_[cell] > 0.0;
-      vf_[cell] = std::max(0.0, vnew_[cell]);  // >= 0 by the limiter up to round-off
-      if (changed) push(fluid, cell, fraction(cell));
+      vf_[cell] = vnew_[cell];  // >= 0 by the limiter up to round-off (not clipped: exact totals)
+      if (changed) {
+        const double f = std::max(0.0, vf_[cell]), fl = (1.0 - efrac_[cell]) * hooks::fluid_share(fluid, cell);
+        push(fluid, cell, f > 0.0 ? f / (f + fl) : 0.0);
+      }
     }
+  // Free surface: a cell that emptied this step hands its fines to its fluid neighbours (equally);
+  // with none they wait there (still counted) until fluid comes back.
+  if constexpr (requires { fluid.holds_fluid(std::size_t(0)); })
+    for (std::size_t s = 0; s < ns; ++s)
+      for (std::uint32_t k = 0; k < spans_[s].length; ++k) {
+        const std::size_t cell = spans_[s].start + k;
+        if (vf_[cell] == 0.0 || fluid.holds_fluid(cell)) continue;
+        std::ptrdiff_t nbs[Q];
+        int m = 0;
+        for (int i = 1; i < Q; ++i) {
+          const std::ptrdiff_t n = resolve(cell + off[i]);
+          if (n >= 0 && fluid.holds_fluid(std::size_t(n))) nbs[m++] = n;
+        }
+        if (m == 0) continue;
+        const double share = vf_[cell] / m;
+        for (int q = 0; q < m; ++q) vf_[std::size_t(nbs[q])] += share;
+        vf_[cell] = 0.0;
+        push(fluid, cell, 0.0);
+        ++stranded_moves_;
+      }
 }
 
 }  // namespace coupling::fines

@@ -85,7 +85,10 @@ void PsmCoupler::build(const dem::Particles& p) {
             c.particle = std::uint32_t(i);
             c.slot = -1;
             c.eps = eps;
-            const dem::Vec3 rr{units_.length_to_si(d[0]), units_.length_to_si(d[1]), units_.length_to_si(d[2])};
+            // lever arm to the cell centre, clipped to the sphere (see psm_coupler.hpp)
+            dem::Vec3 rr{units_.length_to_si(d[0]), units_.length_to_si(d[1]), units_.length_to_si(d[2])};
+            const double rn = std::sqrt(dem::dot(rr, rr));
+            if (rn > p.radius[i]) rr = rr * (p.radius[i] / rn);
             c.r[0] = rr.x; c.r[1] = rr.y; c.r[2] = rr.z;
             const dem::Vec3 us = v + dem::cross(w, rr);
             c.us[0] = units_.velocity_to_lattice(us.x);

@@ -11,7 +11,13 @@
 // Frame: the SI position of lattice cell (x, y, z) (1-based interior indices) is its centre
 //   origin + ((x - 1/2) dx, (y - 1/2) dx, (z - 1/2) dx)
 // (the lattice's lower corner sits at `origin`). Periodic axes wrap cells; the lever arm of the
-// torque uses the unwrapped position. Solid velocity at a cell centre u_s = v_p + omega_p x (x - x_p).
+// torque uses the unwrapped position. Solid velocity of a cell u_s = v_p + omega_p x r, with r the
+// cell centre minus the particle centre clipped to the sphere (|r| <= R: a boundary cell whose
+// centre lies outside the particle moves at most as the particle's surface). The same r is the
+// lever arm of the torque. Without the clip a sphere of about one cell (the coarse slope-impact
+// lattice) is unstable: lever arms of ~1 cell on a moment of inertia 0.4 m R^2 with R ~ 0.3-0.5
+// cell amplify the explicit rotational feedback ~10-30 fold (tests/psm/test_free_surface_psm.cpp,
+// SubCellSpheresInWaterStayStable: lattice speed 106 after 10 steps without it).
 //
 // Force on particle s (kinematic formulation, DESIGN 5.6): in lattice units
 //   F_s = sum_cells rho_f(cell) [B_s rho (u - u_s) - eps_s F] = sum_cells rho_f eps_s (m - q u_s - fb)

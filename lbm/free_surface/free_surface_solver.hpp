@@ -43,6 +43,17 @@
 //
 // Total mass = sum over liquid+interface cells of m, plus the pool: conserved to round-off, because
 // every link's exchange is computed antisymmetrically and every conversion moves mass, never makes it.
+// Partially saturated cells (DESIGN 7.1; lbm/psm/psm_kernel.hpp), when a coverage is attached: the
+// owner (coupling/) fills it over the static fluid spans (fluid_spans()) before each step. Covered
+// liquid and interface cells take the general path of the kernel with the PSM collision
+// (psm::collide_cell); their kernel outputs q, m, fb are weighted by the cell's fluid share
+// phi = 1 (liquid) or its fill (interface), so a particle receives force only from the liquid
+// around it, and a partially emerged particle from its submerged part (gas cells: nothing; the
+// coupler zeroes their slots). The fluid itself feels the full solid term in every covered cell.
+// Streaming, mass exchange and conversions are unchanged: particles are porous to the free surface.
+// Per-cell fluid density (fines, DESIGN 5.6): attach_fluid_fields() gives rho_f/rho_ref and the
+// viscosity multiplier M per cell (arrays owned by the caller, shared with its relaxation
+// provider); wall forces are then weighted by rho_f of the cell the link starts from.
 // Small boxes (tests) run single-threaded: OpenMP regions are entered only above a few 10^4 cells.
 // All quantities in lattice units; mass, fill and excess in double whatever T is (DESIGN 5.1).
 #include <omp.h>
@@ -64,6 +75,7 @@
 #include "lbm/free_surface/cell_flags.hpp"
 #include "lbm/geometry.hpp"
 #include "lbm/populations.hpp"
+#include "lbm/psm/psm_kernel.hpp"
 #include "lbm/relaxation.hpp"
 
 namespace lbm {
@@ -136,7 +148,8 @@ class FreeSurfaceSolver {
   FreeSurfaceInvariants invariants() const;
 
   // Gauge force (atmosphere rho_G subtracted) that the liquid exerts on wall w through the coming
-  // streaming step, by momentum exchange: F = sum_links 2 (f_i(x) - w_i rho_G) c_i  (lattice units).
+  // streaming step, by momentum exchange: F = sum_links 2 rho_f(x) (f_i(x) - w_i rho_G) c_i (lattice
+  // units; rho_f = rho_f/rho_ref of the cell, 1 without per-cell density).
   std::array<double, 3> wall_force(int w) const;
 
   // Calls fn(cell, x, y, z) for every liquid and interface cell (interior coordinates).
@@ -153,6 +166,34 @@ class FreeSurfaceSolver {
   // The named steps (public so that tests can check the invariants between them).
   void periodic_exchange();
   void stream_exchange_collide();
+
+  // Partially saturated cells: the coverage (nullptr detaches) and the static spans over which the
+  // owner builds it (every interior non-wall cell, whatever its free-surface type).
+  void attach_coverage(psm::SolidCoverage* coverage) {
+    coverage_ = coverage;
+    if (coverage_ && slot_.empty()) slot_.assign(grid().cells(), 0);
+  }
+  const std::vector<Span>& fluid_spans() const { return static_spans_; }
+  // Per-cell density rho_f/rho_ref and viscosity multiplier (caller-owned, n = grid().cells()).
+  void attach_fluid_fields(T* multiplier, T* density) { multiplier_ = multiplier; density_ = density; }
+  bool has_rheology_fields() const { return density_ != nullptr; }
+  double fluid_density(std::size_t cell) const { return density_ ? double(density_[cell]) : 1.0; }
+  void set_fluid_density(std::size_t cell, double r) { density_[cell] = T(r); }
+  void set_viscosity_multiplier(std::size_t cell, double m) { multiplier_[cell] = T(m); }
+  // Hooks of the fines transport (coupling/fines): the share of the mass exchange over the link
+  // cell -> nb (Koerner eq. 7-9 weights; 0 unless both hold fluid), the lattice mass of a cell,
+  // whether it holds fluid, and its fluid share phi (1 liquid, fill interface, 0 gas).
+  double link_weight(std::size_t cell, std::size_t nb) const {
+    const std::uint8_t a = flags_[cell] & fs::kTypeMask, b = flags_[nb] & fs::kTypeMask;
+    if (!((a | b) & fs::kLiquid)) return (a == fs::kInterface && b == fs::kInterface) ? 0.5 * (fill_[cell] + fill_[nb]) : 0.0;
+    return ((a & (fs::kLiquid | fs::kInterface)) && (b & (fs::kLiquid | fs::kInterface))) ? 1.0 : 0.0;
+  }
+  double cell_mass(std::size_t cell) const { return mass_[cell]; }
+  bool holds_fluid(std::size_t cell) const { return (flags_[cell] & (fs::kLiquid | fs::kInterface)) != 0; }
+  double fluid_share(std::size_t cell) const {
+    const std::uint8_t a = flags_[cell] & fs::kTypeMask;
+    return a == fs::kLiquid ? 1.0 : (a == fs::kInterface ? std::clamp(fill_[cell], 0.0, 1.0) : 0.0);
+  }
   void mark_conversions();
   void convert_cells();
   void distribute_excess();
@@ -210,7 +251,19 @@ class FreeSurfaceSolver {
   double pool_ = 0.0;
   ConversionCounts conv_;
   std::variant<BGK, TRT> collision_;
+  std::vector<Span> static_spans_;             // interior non-wall cells (PSM coverage domain)
+  psm::SolidCoverage* coverage_ = nullptr;     // owned by coupling/, or none
+  std::vector<std::uint32_t> slot_;            // covered slot per cell (valid where kSolid is set)
+  T* multiplier_ = nullptr;                    // caller-owned per-cell fields, or none
+  T* density_ = nullptr;
   long steps_ = 0;
+
+ public:
+  // Checkpoints (lbm/free_surface/free_surface_state.hpp): restore into a solver built from the same scene.
+  template <class Archive>
+  void save_state(Archive& a, const std::string& prefix) const;
+  template <class Archive>
+  void restore_state(const Archive& a, const std::string& prefix);
 };
 
 // ---------------------------------------------------------------------------------------------
@@ -253,6 +306,7 @@ void FreeSurfaceSolver<T, Relax>::setup() {
   else collision_ = TRT{p_.magic};
   tl_fill_.resize(omp_get_max_threads());
   tl_empty_.resize(omp_get_max_threads());
+  static_spans_ = geo_.fluid_spans();
 }
 
 template <class T, class Relax>
@@ -336,7 +390,19 @@ void FreeSurfaceSolver<T, Relax>::periodic_exchange() {
 // Step 1 (1a mass exchange, 1b gas-side reconstruction, 1c collision), fused in one pull pass.
 template <class T, class Relax>
 void FreeSurfaceSolver<T, Relax>::stream_exchange_collide() {
+  // Covered liquid/interface cells are flagged for the kernel only (kSolid), then unflagged.
+  auto mark = [this](bool on) {
+    for (const auto& sp : coverage_->covered)
+      for (std::uint32_t k = 0; k < sp.length; ++k) {
+        const std::size_t cell = sp.start + k;
+        if (!(flags_[cell] & (fs::kLiquid | fs::kInterface))) continue;
+        if (on) { flags_[cell] |= fs::kSolid; slot_[cell] = sp.slot + k; }
+        else flags_[cell] &= std::uint8_t(~fs::kSolid);
+      }
+  };
+  if (coverage_) mark(true);
   std::visit([this](const auto& col) { kernel(col); }, collision_);
+  if (coverage_) mark(false);
   f_.swap(g_);
 }
 
@@ -349,6 +415,8 @@ void FreeSurfaceSolver<T, Relax>::kernel(const Col& col) {
   const bool use_normal = p_.reconstruction == fs::Reconstruction::gas_and_normal;
   const T grav[3] = {T(p_.gravity[0]), T(p_.gravity[1]), T(p_.gravity[2])};
   const T rhoG = T(p_.rho_gas);
+  psm::SolidCoverage* cov = coverage_;
+  const bool nt_weighting = cov && cov->weighting == psm::Weighting::noble_torczynski;
 #pragma omp parallel if (active_cells_ > 32768)
   {
     const Col col_t = col;
@@ -409,15 +477,19 @@ void FreeSurfaceSolver<T, Relax>::kernel(const Col& col) {
         }
         const std::size_t cell = base + k;
         ++k;
+        // General path: interface cells, and liquid cells covered by particles (kSolid).
+        const std::uint8_t self = flags[cell];
+        const bool self_liquid = (self & fs::kLiquid) != 0;
         T s[Q], seq[Q], j[3], u[3], F[3], drho;
         double dm = 0.0;
         s[0] = in[0][cell];
         {
-          // Interface cell. Reconstruction uses this cell's velocity of the previous step.
+          // Reconstruction uses this cell's velocity of the previous step.
           const T uo[3] = {u_[0][cell], u_[1][cell], u_[2][cell]};
           const T usq = T(1.5) * (uo[0] * uo[0] + uo[1] * uo[1] + uo[2] * uo[2]);
+          const bool normal_rule = use_normal && !self_liquid;
           double nrm[3] = {0.0, 0.0, 0.0};
-          if (use_normal) normal(cell, nrm);
+          if (normal_rule) normal(cell, nrm);
           const double ex = fill[cell];
           for (int i = 1; i < Q; ++i) {
             const std::size_t nb = cell - off[i];
@@ -431,13 +503,13 @@ void FreeSurfaceSolver<T, Relax>::kernel(const Col& col) {
             if (fn & fs::kWall) {
               s[i] = fo;
             } else if (fn & fs::kGas) {
-              s[i] = reconstruct();
+              s[i] = reconstruct();  // only interface cells touch gas
             } else {
               const T fin = in[i][nb];
-              const double wgt = (fn & fs::kLiquid) ? 1.0 : 0.5 * (ex + fill[nb]);
+              const double wgt = (self_liquid || (fn & fs::kLiquid)) ? 1.0 : 0.5 * (ex + fill[nb]);
               dm += wgt * (double(fin) - double(fo));  // (1a) Koerner eq. 7-9
               const double cn = c[i][0] * nrm[0] + c[i][1] * nrm[1] + c[i][2] * nrm[2];
-              s[i] = (use_normal && cn < 0.0) ? reconstruct() : fin;
+              s[i] = (normal_rule && cn < 0.0) ? reconstruct() : fin;
             }
           }
         }
@@ -452,8 +524,26 @@ void FreeSurfaceSolver<T, Relax>::kernel(const Col& col) {
         u[2] = (j[2] + T(0.5) * F[2]) * inv_rho;
         equilibrium_shifted(drho, rho, u, seq);
         const T omega = relax_t(cell, s, seq, rho, u, F);
-        col_t.collide(s, seq, omega, u, F);
-        for (int i = 0; i < Q; ++i) out[i][cell] = s[i];
+        if (self & fs::kSolid) {
+          // partially saturated cell: NT collision, outputs weighted by the fluid share phi
+          const std::size_t sl = slot_[cell];
+          psm::CellSolid<T> sol;
+          sol.E = T(cov->E[sl]);
+          for (int a = 0; a < 3; ++a) sol.EU[a] = T(cov->EU[a][sl]);
+          for (int a = 0; a < 6; ++a) sol.EUU[a] = T(cov->EUU[a][sl]);
+          T post[Q];
+          const T beta = psm::collide_cell(s, seq, drho, rho, u, F, omega, col_t, sol, post, nt_weighting);
+          for (int i = 0; i < Q; ++i) out[i][cell] = post[i];
+          const double phi = self_liquid ? 1.0 : std::clamp(fill[cell], 0.0, 1.0);
+          cov->q[sl] = phi * double(beta * rho);
+          for (int a = 0; a < 3; ++a) {
+            cov->m[a][sl] = phi * double(beta * rho * u[a]);
+            cov->fb[a][sl] = phi * double(F[a]);
+          }
+        } else {
+          col_t.collide(s, seq, omega, u, F);
+          for (int i = 0; i < Q; ++i) out[i][cell] = s[i];
+        }
         rho_[cell] = rho;
         u_[0][cell] = u[0]; u_[1][cell] = u[1]; u_[2][cell] = u[2];
       }
@@ -711,12 +801,13 @@ std::array<double, 3> FreeSurfaceSolver<T, Relax>::wall_force(int wall) const {
     for (std::uint32_t k = 0; k < sp.length; ++k) {
       const std::size_t cell = sp.start + k;
       const auto x = g.coords(cell);
+      const double rf = fluid_density(cell);  // kinematic formulation: rho_f/rho_ref of the cell
       for (int i = 1; i < Q; ++i) {
         const int p[3] = {x[0] + c[i][0], x[1] + c[i][1], x[2] + c[i][2]};
         const std::size_t nb = g.index(p[0], p[1], p[2]);
         const std::uint16_t wid = geo_.wall(geo_.periodic_image(p[0], p[1], p[2]));
         if (wid >= Geometry::kPadding) continue;
-        const double mom = 2.0 * (double(f_[i][cell]) + w[i] * (1.0 - p_.rho_gas));
+        const double mom = 2.0 * (double(f_[i][cell]) + w[i] * (1.0 - p_.rho_gas)) * rf;
         for (int d = 0; d < 3; ++d) {
           std::uint16_t rec = wid;
           if (!geo_.periodic()[d] && (p[d] == 0 || p[d] == n[d] + 1)) rec = geo_.face_wall(Face(2 * d + (p[d] == 0 ? 0 : 1)));

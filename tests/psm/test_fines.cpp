@@ -103,7 +103,9 @@ double conservation(Mode mode) {
   std::printf("[fines] mode %d: %zu particles left, fines in cells %.4e m^3 (%zu cells, mean v %.3f, max v %.3f), "
               "pending %.2e, worst relative drift %.2e\n",
               int(mode), P.size(), st.in_cells, st.cells, st.mean_v, st.max_v, st.pending, worst);
-  if (mode != Mode::off) EXPECT_GT(max_cells, 0u);  // fines did reach cells during the run
+  if (mode != Mode::off) {
+    EXPECT_GT(max_cells, 0u);  // fines did reach cells during the run
+  }
   EXPECT_EQ(P.size(), 0u);  // every particle broke
   return worst;
 }

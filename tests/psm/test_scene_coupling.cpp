@@ -1,6 +1,7 @@
 // Scene keys of the coupling and fines (coupling/scene_coupling.hpp): defaults, values, errors.
 #include <gtest/gtest.h>
 
+#include "coupling/coupled_step.hpp"
 #include "coupling/scene_coupling.hpp"
 
 using scene::SceneReader;

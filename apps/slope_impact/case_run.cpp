@@ -1,0 +1,173 @@
+#include "case_run.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+
+#include "coupling/progress.hpp"
+#include "io/time_series.hpp"
+#include "io/vdb_frames.hpp"
+
+namespace slope {
+
+namespace {
+
+int find(const std::vector<std::string>& names, const std::string& n) {
+  for (std::size_t i = 0; i < names.size(); ++i)
+    if (names[i] == n) return int(i);
+  return -1;
+}
+
+void write_particles(const coupling::Simulation& sim, const std::string& path) {
+  const auto f = sim.particle_frame();
+  io::write_arrays_atomically(path, {{"x", "m", f.x}, {"y", "m", f.y}, {"z", "m", f.z}, {"radius", "m", f.radius},
+                                     {"vx", "m/s", f.vx}, {"vy", "m/s", f.vy}, {"vz", "m/s", f.vz}, {"type", "1", f.type}},
+                              {{"time", std::to_string(sim.time())}, {"types", "0 unbreakable, 1 breakable"}});
+}
+
+void write_fluid(const coupling::Simulation& sim, const std::string& path, const std::string& scene_name) {
+  const auto ff = sim.fluid_frame();
+  io::VdbFrame v;
+  v.voxel_size = ff.dx;
+  v.origin = ff.origin;
+  v.voxels = ff.ijk;
+  v.time = sim.time();
+  v.add_scalar("fill", ff.fill);
+  v.add_scalar("density", ff.density, "kg/m^3");
+  v.add_vector("velocity", ff.velocity, "m/s");
+  if (!ff.fines.empty()) v.add_scalar("fines", ff.fines);
+  if (!ff.solid.empty()) v.add_scalar("solid_fraction", ff.solid);
+  v.metadata.push_back({"scene", scene_name});
+  try {
+    io::write_vdb_frame(path, v);
+  } catch (const io::VdbError& e) {
+    throw io::IoError(e.what());
+  }
+}
+
+}  // namespace
+
+CaseSeries run_case(const scene::Scene& sc, const std::string& out, const RunOptions& opt) {
+  coupling::Simulation sim(sc);
+  CaseSeries cs;
+  cs.case_label = opt.label;
+  cs.barrier_x = sc.channel.enabled ? sc.channel.barrier_x : sc.domain.size[0];
+  for (const auto& o : sc.domain.obstacles)
+    if (o.name == "barrier") cs.barrier_x = o.min[0];
+  cs.gauge_x = cs.barrier_x - 0.2;  // DESIGN 10: a gauge 0.1-0.3 m upstream of the barrier
+  cs.width = sc.domain.size[1];
+  cs.slope_rad = sc.domain.slope_deg * M_PI / 180.0;
+  cs.gravity = sc.domain.gravity;
+  // Bulk density of the released mixture: particles + the water of the liquid boxes around them.
+  double v_box = 0.0, m_solid = 0.0, v_solid = 0.0;
+  for (const auto& b : sc.fluid.liquid) v_box += (b[1][0] - b[0][0]) * (b[1][1] - b[0][1]) * (b[1][2] - b[0][2]);
+  if (const auto* d = sim.dem_system())
+    for (std::size_t i = 0; i < d->particles().size(); ++i) {
+      m_solid += d->particles().mass[i];
+      v_solid += d->particles().volume(i);
+    }
+  if (!sim.has_fluid()) v_box = 0.0;
+  cs.water_volume = std::max(0.0, v_box - v_solid);
+  if (sim.has_fluid() && sc.channel.enabled)
+    cs.pore_water = std::max(0.0, sc.channel.release_length * sc.domain.size[1] * sc.channel.release_height - v_solid);
+  const double v_mix = std::max(v_box, v_solid / 0.6);  // dry: the bulk volume at a packing of 0.6
+  cs.bulk_density = (m_solid + sc.fluid.density * cs.water_volume) / v_mix;
+
+  const int wf = find(sim.wall_names(), "barrier"), ws = find(sim.solid_wall_names(), "barrier");
+  const double n0 = sim.dem_system() ? double(sim.dem_system()->particles().size()) : 0.0;
+  std::fprintf(stderr, "slope_impact: %s: %ld fluid steps", opt.label.c_str(), sim.total_steps());
+  if (sim.has_fluid())
+    std::fprintf(stderr, ", dx = %g m, dt = %g s, %s", sim.units().dx(), sim.units().dt(), sim.stability().summary().c_str());
+  if (sim.has_particles()) std::fprintf(stderr, "\n  particles: %s; DEM dt <= %g s", sim.packing_report().c_str(), sim.dem_dt());
+  std::fprintf(stderr, "\n");
+
+  std::vector<io::TimeSeriesWriter::Column> cols = {
+      {"time", "s", "simulated time"},
+      {"force_fluid", "N", "fluid force on the barrier, normal to it (momentum exchange)"},
+      {"force_solid", "N", "particle contact force on the barrier, normal to it (mean over the record interval)"},
+      {"force_total", "N", "force_fluid + force_solid"},
+      {"front", "m", "mixture front: the farther of the liquid and the granular front"},
+      {"front_liquid", "m", "farthest cell centre with fill >= 1/2"},
+      {"front_granular", "m", "largest particle x"},
+      {"depth_gauge", "m", "mixture flow depth at the gauge"},
+      {"depth_liquid_gauge", "m", "liquid depth at the gauge"},
+      {"depth_granular_gauge", "m", "granular depth at the gauge (90th percentile of sphere tops)"},
+      {"particles", "1", "particles present"},
+      {"broken", "1", "particles broken so far"},
+      {"broken_volume", "m^3", "volume of the broken particles"},
+      {"solid_volume", "m^3", "volume of the particles present"},
+      {"fines_volume", "m^3", "fines carried by the fluid"},
+      {"fines_mean_v", "1", "mean fines fraction v over the cells holding fines"},
+      {"mass_error", "1", "relative change of the fluid mass"},
+      {"kinetic_energy_fluid", "J", "kinetic energy of the liquid"},
+      {"kinetic_energy_solid", "J", "kinetic energy of the particles"},
+      {"wall_time", "s", "wall-clock time since the start"}};
+  io::TimeSeriesWriter series(out + "/series.h5", cols, {{"scene", sc.name}, {"case", opt.label}});
+  coupling::Progress progress(sc.time.end, sim.has_fluid() ? "MLUPS" : "M particle-steps/s");
+  const double dt = sim.has_fluid() ? sim.units().dt() : sim.dem_dt();
+  const long every = std::max(1L, long(std::llround(sc.output.interval / dt)));
+  const long frame_every = std::max(1L, long(std::llround(sc.output.frame_interval / dt)));
+  double last_t = 0.0, last_impulse = 0.0;
+  long frames = 0;
+  std::filesystem::create_directories(out + "/frames");
+  auto record = [&] {
+    const auto r = sim.record();
+    const double ff = wf >= 0 ? r.wall_forces[std::size_t(wf)][0] : 0.0;
+    double fs = 0.0;
+    if (ws >= 0) {
+      const double imp = r.solid_wall_impulses[std::size_t(ws)][0];
+      fs = r.time > last_t ? (imp - last_impulse) / (r.time - last_t) : 0.0;
+      last_impulse = imp;
+    }
+    last_t = r.time;
+    const double x = sc.channel.enabled ? cs.gauge_x : 0.0;
+    const auto d = sim.flow_depth(x);
+    const double front = std::max(r.front_x_liquid, r.front_x);
+    const std::vector<double> row = {r.time, ff, fs, ff + fs, front, r.front_x_liquid, r.front_x, d.mixture(), d.liquid,
+                                     d.granular, r.particles, n0 - r.particles, r.broken_volume, r.solid_volume,
+                                     r.fines_volume, r.fines_mean_v, r.mass_error, r.kinetic_energy,
+                                     r.kinetic_energy_solid, progress.elapsed()};
+    series.append(row);
+    auto push = [](std::vector<double>& v, double a) { v.push_back(a); };
+    push(cs.t, r.time); push(cs.f_fluid, ff); push(cs.f_solid, fs); push(cs.f_total, ff + fs);
+    push(cs.front, front); push(cs.front_liquid, r.front_x_liquid); push(cs.front_granular, r.front_x);
+    push(cs.depth, d.mixture()); push(cs.depth_liquid, d.liquid); push(cs.depth_granular, d.granular);
+    push(cs.particles, r.particles); push(cs.broken, n0 - r.particles); push(cs.broken_volume, r.broken_volume);
+    push(cs.solid_volume, r.solid_volume); push(cs.fines_volume, r.fines_volume); push(cs.fines_mean_v, r.fines_mean_v);
+    push(cs.mass_error, r.mass_error);
+    char extra[160];
+    std::snprintf(extra, sizeof extra, "%.0f particles, %.0f broken | F %.3g kN | front %.2f m | mass err %.1e", r.particles,
+                  n0 - r.particles, (ff + fs) / 1e3, front, r.mass_error);
+    const double updates = sim.has_fluid() ? double(sim.cells()) * double(sim.steps_done()) : n0 * double(sim.steps_done());
+    progress.update(r.time, updates, extra, sim.steps_done() == sim.total_steps());
+  };
+  auto frame = [&] {
+    if (!opt.frames) return;
+    char name[64];
+    if (sim.has_particles()) {
+      std::snprintf(name, sizeof name, "/particles_%04ld.h5", frames);
+      write_particles(sim, out + name);
+    }
+    if (sim.has_free_surface()) {
+      std::snprintf(name, sizeof name, "/frames/fluid_%04ld.vdb", frames);
+      write_fluid(sim, out + name, sc.name);
+    }
+    ++frames;
+  };
+  record();
+  frame();
+  while (sim.steps_done() < sim.total_steps()) {
+    sim.step();
+    if (sim.steps_done() % every == 0 || sim.steps_done() == sim.total_steps()) record();
+    if (sim.steps_done() % frame_every == 0) frame();
+  }
+  progress.finish();
+  series.close();
+  cs.wall_time = progress.elapsed();
+  cs.steps = sim.steps_done();
+  cs.stages = sim.stage_times();
+  return cs;
+}
+
+}  // namespace slope

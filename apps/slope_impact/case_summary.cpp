@@ -1,0 +1,167 @@
+#include "case_summary.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "coupling/analysis/impact_analysis.hpp"
+#include "io/output_dir.hpp"
+#include "io/time_series.hpp"
+
+namespace slope {
+
+namespace {
+
+double max_of(const std::vector<double>& v) { return v.empty() ? 0.0 : *std::max_element(v.begin(), v.end()); }
+
+// (name, value) pairs in a fixed order: the one list both the CSV and the JSON are written from.
+std::vector<std::pair<std::string, double>> fields(const CaseSummary& c) {
+  const double nan = std::nan("");
+  return {{"case", double(c.case_id)},
+          {"smoothing_s", c.smoothing},
+          {"peak_A_time_s", c.a_t},
+          {"peak_A_force_N", c.a_f},
+          {"peak_B_time_s", c.b_t},
+          {"peak_B_force_N", c.b_f},
+          {"peak_C_time_s", c.c_t.value_or(nan)},
+          {"peak_C_force_N", c.c_f.value_or(nan)},
+          {"F_total_max_N", c.f_total_max},
+          {"F_solid_max_N", c.f_solid_max},
+          {"F_fluid_max_N", c.f_fluid_max},
+          {"fluid_share_at_B", c.fluid_share_at_b},
+          {"t_arrival_gauge_s", c.t_arrival_gauge.value_or(nan)},
+          {"t_arrival_barrier_s", c.t_arrival_barrier.value_or(nan)},
+          {"v_front_m_s", c.v_front.value_or(nan)},
+          {"h_gauge_m", c.h_gauge},
+          {"bulk_density_kg_m3", c.bulk_density},
+          {"Fr", c.froude},
+          {"P_max_Pa", c.p_max},
+          {"alpha", c.alpha},
+          {"alpha_cui_5.3Fr^-1.5", c.alpha_cui},
+          {"front_max_m", c.front_max},
+          {"particles_initial", c.particles_initial},
+          {"broken_final", c.broken_final},
+          {"fines_volume_final_m3", c.fines_volume_final},
+          {"fines_mean_v_final", c.fines_mean_v_final},
+          {"v_fines_global_final", c.v_fines_global},
+          {"v_fines_as_table2", c.v_fines_as_table2},
+          {"v_fines_table2", c.v_fines_table2},
+          {"max_mass_error", c.max_mass_error},
+          {"max_solid_fines_volume_error", c.max_volume_error},
+          {"wall_time_s", c.wall_time},
+          {"steps", double(c.steps)},
+          {"stage_coverage_s", c.stage_coverage},
+          {"stage_fluid_s", c.stage_fluid},
+          {"stage_forces_s", c.stage_forces},
+          {"stage_dem_s", c.stage_dem},
+          {"stage_fines_s", c.stage_fines}};
+}
+
+std::string num(double v) {
+  if (!std::isfinite(v)) return "null";
+  std::ostringstream o;
+  o.precision(10);
+  o << v;
+  return o.str();
+}
+
+std::string csv_header(const CaseSummary& c) {
+  std::string h = "label";
+  for (const auto& [k, v] : fields(c)) h += "," + k;
+  return h + "\n";
+}
+
+std::string csv_row(const CaseSummary& c) {
+  std::string r = "\"" + c.label + "\"";
+  for (const auto& [k, v] : fields(c)) r += "," + (std::isfinite(v) ? num(v) : std::string(""));
+  return r + "\n";
+}
+
+std::string json_object(const CaseSummary& c, const std::string& indent) {
+  std::string j = indent + "{\"label\": \"" + c.label + "\"";
+  for (const auto& [k, v] : fields(c)) j += ",\n" + indent + " \"" + k + "\": " + num(v);
+  return j + "}";
+}
+
+}  // namespace
+
+CaseSummary summarize(const CaseSeries& s, int case_id, double v_table2, double width) {
+  CaseSummary c;
+  c.label = s.case_label;
+  c.case_id = case_id;
+  c.smoothing = width;
+  c.v_fines_table2 = v_table2;
+  c.wall_time = s.wall_time;
+  c.steps = s.steps;
+  c.bulk_density = s.bulk_density;
+  c.stage_coverage = s.stages.coverage;
+  c.stage_fluid = s.stages.fluid;
+  c.stage_forces = s.stages.forces;
+  c.stage_dem = s.stages.dem;
+  c.stage_fines = s.stages.fines;
+  if (s.t.size() < 3) return c;
+  const double dt = s.t[1] - s.t[0];
+  const auto ft = analysis::moving_average(s.f_total, dt, width);
+  const auto fs = analysis::moving_average(s.f_solid, dt, width);
+  const auto ff = analysis::moving_average(s.f_fluid, dt, width);
+  const auto pk = analysis::impact_peaks(s.t, ft);
+  c.a_t = pk.A.time; c.a_f = pk.A.value;
+  c.b_t = pk.B.time; c.b_f = pk.B.value;
+  if (pk.C) { c.c_t = pk.C->time; c.c_f = pk.C->value; }
+  c.f_total_max = max_of(ft);
+  c.f_solid_max = max_of(fs);
+  c.f_fluid_max = max_of(ff);
+  c.fluid_share_at_b = ft[pk.B.index] != 0.0 ? ff[pk.B.index] / ft[pk.B.index] : 0.0;
+  c.t_arrival_gauge = analysis::first_crossing(s.t, s.front, s.gauge_x);
+  c.t_arrival_barrier = analysis::first_crossing(s.t, s.front, s.barrier_x - 0.05);
+  c.v_front = analysis::front_velocity(s.t, s.front, s.gauge_x, 0.05);
+  if (c.t_arrival_gauge) c.h_gauge = analysis::depth_at_arrival(s.t, s.depth, *c.t_arrival_gauge, 0.1);
+  if (c.v_front && c.h_gauge > 0.0) {
+    const auto ic = analysis::impact_coefficient(c.f_total_max, s.width, c.h_gauge, s.bulk_density, *c.v_front, s.gravity,
+                                                 s.slope_rad);
+    c.p_max = ic.p_max;
+    c.alpha = ic.alpha;
+    c.froude = ic.froude;
+    c.alpha_cui = ic.alpha_cui;
+  }
+  c.front_max = max_of(s.front);
+  c.particles_initial = s.particles.front();
+  c.broken_final = s.broken.back();
+  c.fines_volume_final = s.fines_volume.back();
+  c.fines_mean_v_final = s.fines_mean_v.back();
+  const double vf = s.broken_volume.back();
+  c.v_fines_global = vf + s.water_volume > 0 ? vf / (vf + s.water_volume) : 0.0;
+  c.v_fines_as_table2 = vf + s.pore_water > 0 ? vf / (vf + s.pore_water) : 0.0;
+  const double vol0 = s.solid_volume.front() + s.broken_volume.front();
+  for (std::size_t k = 0; k < s.t.size(); ++k) {
+    c.max_mass_error = std::max(c.max_mass_error, std::fabs(s.mass_error[k]));
+    if (vol0 > 0) c.max_volume_error = std::max(c.max_volume_error, std::fabs(s.solid_volume[k] + s.broken_volume[k] - vol0) / vol0);
+  }
+  return c;
+}
+
+void write_summary(const std::string& dir, const CaseSummary& c, const CaseSeries& s) {
+  io::write_text_atomically(dir + "/summary.json", json_object(c, "") + "\n");
+  io::write_text_atomically(dir + "/summary.csv", csv_header(c) + csv_row(c));
+  if (s.t.size() < 2) return;
+  const double dt = s.t[1] - s.t[0];
+  io::write_arrays_atomically(dir + "/forces_smoothed.h5",
+                              {{"time", "s", s.t},
+                               {"force_total", "N", analysis::moving_average(s.f_total, dt, c.smoothing)},
+                               {"force_solid", "N", analysis::moving_average(s.f_solid, dt, c.smoothing)},
+                               {"force_fluid", "N", analysis::moving_average(s.f_fluid, dt, c.smoothing)}},
+                              {{"smoothing", "centred moving average of " + num(c.smoothing) + " s"}});
+}
+
+void write_sweep(const std::string& dir, const std::vector<CaseSummary>& cases) {
+  if (cases.empty()) return;
+  std::string csv = csv_header(cases.front()), json = "[\n";
+  for (std::size_t k = 0; k < cases.size(); ++k) {
+    csv += csv_row(cases[k]);
+    json += json_object(cases[k], "  ") + (k + 1 < cases.size() ? ",\n" : "\n");
+  }
+  io::write_text_atomically(dir + "/sweep_summary.csv", csv);
+  io::write_text_atomically(dir + "/sweep_summary.json", json + "]\n");
+}
+
+}  // namespace slope

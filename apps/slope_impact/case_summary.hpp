@@ -1,0 +1,45 @@
+#pragma once
+// The summary of one slope-impact case (DESIGN 10; seed Eq. 5-6): peaks A, B, C of the smoothed
+// total barrier force, the largest total / solid / fluid forces, the front velocity v and flow
+// depth h at the gauge, Fr, P_max, alpha beside Cui et al. (2015), mobility and fines figures.
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "case_run.hpp"
+
+namespace slope {
+
+struct CaseSummary {
+  std::string label;
+  int case_id = 0;
+  double smoothing = 0;                                   // s, width of the centred moving average
+  double a_t = 0, a_f = 0, b_t = 0, b_f = 0;              // peaks A and B: time [s], force [N]
+  std::optional<double> c_t, c_f;                         // peak C, when there is one
+  double f_total_max = 0, f_solid_max = 0, f_fluid_max = 0;  // N, smoothed
+  double fluid_share_at_b = 0;                            // F_fluid / F_total at peak B
+  std::optional<double> t_arrival_gauge, t_arrival_barrier;  // s
+  std::optional<double> v_front;                          // m/s at the gauge
+  double h_gauge = 0;                                     // m, at arrival
+  double bulk_density = 0;                                // kg/m^3
+  double p_max = 0, alpha = 0, froude = 0, alpha_cui = 0;
+  double front_max = 0;                                   // m (runout; the barrier stops it)
+  double broken_final = 0, particles_initial = 0;
+  double fines_volume_final = 0, fines_mean_v_final = 0;  // m^3, - (in the cells holding fines)
+  double v_fines_global = 0;                              // V_fines / (V_fines + V_water)
+  double v_fines_as_table2 = 0;                           // V_fines / (V_fines + pore water of the solids' box)
+  double v_fines_table2 = 0;                              // the paper's value, when a Table 2 case
+  double max_mass_error = 0, max_volume_error = 0;        // conservation over the run
+  double wall_time = 0;
+  long steps = 0;
+  double stage_coverage = 0, stage_fluid = 0, stage_forces = 0, stage_dem = 0, stage_fines = 0;
+};
+
+CaseSummary summarize(const CaseSeries& s, int case_id, double v_fines_table2, double smoothing_width);
+
+// Writes DIR/summary.json, DIR/summary.csv (one row) and DIR/forces_smoothed.h5.
+void write_summary(const std::string& dir, const CaseSummary& c, const CaseSeries& s);
+// One row per case (sweep): DIR/sweep_summary.csv and .json.
+void write_sweep(const std::string& dir, const std::vector<CaseSummary>& cases);
+
+}  // namespace slope

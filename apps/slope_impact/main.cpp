@@ -1,0 +1,158 @@
+// slope_impact: the seed study end to end (docs/slope_impact.md).
+//   slope_impact --case N --out DIR      one Table 2 case (N = 1..8) of data/scenes/slope_impact.toml
+//   slope_impact --sweep --out DIR       all eight (or --cases 2,6), DIR/case_N/ each + the sweep
+//   slope_impact --scene FILE --out DIR  any channel scene (e.g. dry granular, pure water)
+// Options change the scene's resolution and effects: --dx, --end, --young-scale, --fines.
+// Bad input exits 2 and writes nothing; a tripped watchdog exits 3; an output error exits 4.
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <set>
+#include <sstream>
+
+#include "case_run.hpp"
+#include "case_summary.hpp"
+#include "dem/packing.hpp"
+#include "io/output_dir.hpp"
+#include "io/time_series.hpp"
+
+namespace {
+
+struct Overrides {
+  double dx = 0, end = 0, young_scale = 0;
+  std::string fines;
+};
+
+// The scene of one case: the Table 2 counts by case number, and the command-line overrides.
+scene::Scene case_scene(scene::Scene s, int case_id, const Overrides& o) {
+  if (case_id > 0) {
+    if (!s.effects.particles || s.particles.packing != "table2")
+      throw scene::SceneError(s.file + ": --case needs a scene with particles and packing = \"table2\"");
+    s.particles.table2_case = case_id;
+  }
+  if (o.dx > 0) {
+    if (!s.effects.fluid) throw scene::SceneError("--dx: the scene has no fluid");
+    s.domain.dx = o.dx;
+  }
+  if (o.end > 0) {
+    s.time.end = o.end;
+    if (s.output.frame_interval > s.time.end) s.output.frame_interval = s.time.end / 10.0;
+  }
+  if (o.young_scale > 0) {
+    if (!s.effects.particles) throw scene::SceneError("--young-scale: the scene has no particles");
+    s.particles.young_scale = o.young_scale;
+  }
+  if (!o.fines.empty()) {
+    if (o.fines != "off" && !(s.effects.breakage && s.effects.fluid && s.effects.particles))
+      throw scene::SceneError("--fines " + o.fines + ": needs a scene with fluid, particles and breakage");
+    s.effects.fines = o.fines;
+    s.coupling.fines = o.fines;
+  }
+  return s;
+}
+
+int run_plots(const std::string& dir, bool sweep) {
+  const std::string cmd = "MPLBACKEND=Agg /usr/bin/python3 " DEBRIS_APPS_DIR "/slope_impact/plot_slope_impact.py '" + dir + "'" +
+                          (sweep ? " --sweep" : "");
+  return std::system(cmd.c_str());
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"slope_impact: debris mixture on a 35 degree channel onto a rigid barrier (seed study, Table 2 cases)"};
+  std::string scene_path = DEBRIS_SOURCE_DIR "/data/scenes/slope_impact.toml", out, cases_list;
+  int case_id = 0;
+  bool sweep = false, force = false, no_plots = false, no_frames = false;
+  double smoothing = 0.1;
+  Overrides ov;
+  app.add_option("--scene", scene_path, "scene file (default data/scenes/slope_impact.toml)");
+  app.add_option("--case", case_id, "Table 2 case, 1..8")->check(CLI::Range(1, 8));
+  app.add_flag("--sweep", sweep, "run the eight cases (or --cases) into DIR/case_N and compare them");
+  app.add_option("--cases", cases_list, "cases of the sweep, e.g. 2,6 (default 1,...,8)");
+  app.add_option("--out", out, "output directory (must not exist or be empty, unless --force)")->required();
+  app.add_flag("--force", force, "overwrite a non-empty output directory");
+  app.add_option("--dx", ov.dx, "lattice spacing [m] (overrides the scene)")->check(CLI::Range(1e-4, 1.0));
+  app.add_option("--end", ov.end, "simulated time [s] (overrides the scene)")->check(CLI::Range(1e-3, 100.0));
+  app.add_option("--young-scale", ov.young_scale, "factor on Young's moduli (overrides the scene)")->check(CLI::Range(1e-8, 1.0));
+  app.add_option("--fines", ov.fines, "fines mode: off, seed or transport (overrides the scene)")
+      ->check(CLI::IsMember({"off", "seed", "transport"}));
+  app.add_option("--smoothing", smoothing, "width of the centred moving average of the forces [s]")->check(CLI::Range(0.0, 10.0));
+  app.add_flag("--no-frames", no_frames, "skip particle and OpenVDB frames");
+  app.add_flag("--no-plots", no_plots, "skip the PNG plots");
+  CLI11_PARSE(app, argc, argv);
+  if (sweep && case_id > 0) {
+    std::fprintf(stderr, "slope_impact: error: give --case N or --sweep, not both\n");
+    return 2;
+  }
+  std::vector<int> cases;
+  if (sweep) {
+    if (cases_list.empty()) cases = {1, 2, 3, 4, 5, 6, 7, 8};
+    std::stringstream ss(cases_list);
+    for (std::string tok; std::getline(ss, tok, ',');) {
+      char* end = nullptr;
+      const long v = std::strtol(tok.c_str(), &end, 10);
+      if (tok.empty() || *end != '\0' || v < 1 || v > 8) {
+        std::fprintf(stderr, "slope_impact: error: --cases '%s': '%s' is not a case number 1..8\n", cases_list.c_str(), tok.c_str());
+        return 2;
+      }
+      cases.push_back(int(v));
+    }
+  } else {
+    cases = {case_id};  // 0: the scene's own
+  }
+  std::vector<scene::Scene> scenes;
+  try {
+    const scene::Scene base = scene::load_scene(scene_path);
+    for (int c : cases) scenes.push_back(case_scene(base, c, ov));
+    io::prepare_output_dir(out, force);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "slope_impact: error: %s\n", e.what());
+    return 2;
+  }
+  std::vector<slope::CaseSummary> summaries;
+  for (std::size_t k = 0; k < scenes.size(); ++k) {
+    const auto& sc = scenes[k];
+    const int id = sc.effects.particles && sc.particles.packing == "table2" ? sc.particles.table2_case : 0;
+    const std::string dir = sweep ? out + "/case_" + std::to_string(id) : out;
+    const std::string label = id > 0 ? "case " + std::to_string(id) : sc.name;
+    double v_table2 = 0.0;
+    if (id > 0) v_table2 = dem::table2_case(id).v_fines;
+    try {
+      std::filesystem::create_directories(dir);
+      const auto series = slope::run_case(sc, dir, {!no_frames, label});
+      const auto sum = slope::summarize(series, id, v_table2, smoothing);
+      slope::write_summary(dir, sum, series);
+      io::write_text_atomically(dir + "/scene_used.txt", "scene " + sc.file + ", " + label + "\n");
+      summaries.push_back(sum);
+      std::fprintf(stderr, "slope_impact: %s: F_total max %.4g N (solid %.4g, fluid %.4g), v = %.3g m/s, h = %.3g m, Fr = %.3g, "
+                   "alpha = %.3g (Cui %.3g), %.0f broken; %.0f s\n", label.c_str(), sum.f_total_max, sum.f_solid_max,
+                   sum.f_fluid_max, sum.v_front.value_or(0.0), sum.h_gauge, sum.froude, sum.alpha, sum.alpha_cui,
+                   sum.broken_final, sum.wall_time);
+      if (!no_plots && run_plots(dir, false) != 0) std::fprintf(stderr, "slope_impact: plotting failed (outputs are complete)\n");
+    } catch (const coupling::WatchdogError& e) {
+      std::fprintf(stderr, "slope_impact: %s stopped: %s\n", label.c_str(), e.what());
+      return 3;
+    } catch (const io::IoError& e) {
+      std::fprintf(stderr, "slope_impact: output error: %s\n", e.what());
+      std::fflush(stderr);
+      std::_Exit(4);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "slope_impact: error: %s\n", e.what());
+      return 2;
+    }
+  }
+  if (sweep) {
+    try {
+      slope::write_sweep(out, summaries);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "slope_impact: output error: %s\n", e.what());
+      return 4;
+    }
+    if (!no_plots && run_plots(out, true) != 0) std::fprintf(stderr, "slope_impact: plotting failed (outputs are complete)\n");
+  }
+  std::fprintf(stderr, "slope_impact: outputs in %s\n", out.c_str());
+  return 0;
+}

@@ -1,0 +1,88 @@
+#pragma once
+// Template members of coupling::CoupledStepT (included by coupled_step.hpp).
+#include <chrono>
+
+namespace coupling {
+
+namespace detail {
+using clock = std::chrono::steady_clock;
+inline double since(clock::time_point t0) { return std::chrono::duration<double>(clock::now() - t0).count(); }
+}  // namespace detail
+
+template <class Fluid>
+CoupledStepT<Fluid>::CoupledStepT(Fluid& fluid, dem::System& dem, const lbm::UnitConverter& units,
+                            const CouplingParams& p)
+    : fluid_(fluid), dem_(dem), units_(units), p_(p), psm_(fluid.geometry(), fluid.fluid_spans(), units, p.psm),
+      fines_(fluid.geometry(), fluid.fluid_spans(), units, p.fines) {
+  if (p_.fines.mode != fines::Mode::off && !fluid_.has_rheology_fields())
+    throw std::invalid_argument("coupling: fines need the fluid's per-cell density and viscosity fields");
+  fluid_.attach_coverage(&psm_.coverage());
+  choose_substeps();
+}
+
+template <class Fluid>
+void CoupledStepT<Fluid>::choose_substeps() {
+  n_particles_checked_ = dem_.particles().size();
+  double dtmax = p_.dem_dt_max;
+  if (!(dtmax > 0.0) && p_.dem_substeps <= 0 && dem_.particles().size() > 0) dtmax = dem_.time_step_limits().dt_max;
+  n_sub_ = dem_substeps(units_.dt(), dtmax, p_.dem_substeps);
+}
+
+template <class Fluid>
+void CoupledStepT<Fluid>::update_coverage() {
+  const auto t0 = detail::clock::now();
+  psm_.build(dem_.particles());
+  times_.coverage += detail::since(t0);
+}
+
+template <class Fluid>
+void CoupledStepT<Fluid>::fluid_step() {
+  const auto t0 = detail::clock::now();
+  fluid_.step();
+  times_.fluid += detail::since(t0);
+}
+
+template <class Fluid>
+void CoupledStepT<Fluid>::update_forces() {
+  const auto t0 = detail::clock::now();
+  auto& P = dem_.particles();
+  psm_.forces(P, [this](std::size_t c) { return fluid_.fluid_density(c); }, force_, torque_);
+  for (std::size_t i = 0; i < P.size(); ++i) {
+    P.ext_force[i] = force_[i];
+    P.ext_torque[i] = torque_[i];
+  }
+  times_.forces += detail::since(t0);
+}
+
+template <class Fluid>
+void CoupledStepT<Fluid>::advance_dem() {
+  if (!p_.move_particles) return;
+  const auto t0 = detail::clock::now();
+  if (dem_.particles().size() != n_particles_checked_) choose_substeps();
+  dem_.advance(n_sub_, units_.dt() / n_sub_);
+  times_.dem += detail::since(t0);
+}
+
+template <class Fluid>
+void CoupledStepT<Fluid>::update_fines() {
+  if (p_.fines.mode == fines::Mode::off) {
+    // breakage events are the Simulation's to read when no fines model consumes them
+    return;
+  }
+  const auto t0 = detail::clock::now();
+  for (const auto& e : dem_.take_breakage_events()) fines_.add_broken(e.volume, e.position);
+  fines_.update(psm_.coverage(), fluid_);
+  times_.fines += detail::since(t0);
+}
+
+template <class Fluid>
+void CoupledStepT<Fluid>::step() {
+  update_coverage();
+  fluid_step();
+  update_forces();
+  advance_dem();
+  update_fines();
+  ++times_.steps;
+}
+
+}  // namespace coupling

@@ -1,0 +1,36 @@
+#pragma once
+// The fluid solver of a Simulation behind one plain interface (coupling/simulation.cpp): one
+// virtual call per step, never per cell. Implementations: the plain core (simulation.cpp) and the
+// free surface with or without particles (free_surface_run.cpp).
+#include <cstddef>
+#include <string>
+
+#include "coupling/coupled_step.hpp"
+#include "coupling/simulation.hpp"  // also declares io::StateWriter / StateReader
+#include "lbm/rheology/rheology_fields.hpp"
+#include "lbm/units.hpp"
+
+namespace coupling {
+
+struct Simulation::FluidRun {
+  virtual ~FluidRun() = default;
+  virtual void step() = 0;
+  virtual long steps() const = 0;
+  virtual std::size_t cells() const = 0;
+  virtual std::size_t memory() const = 0;
+  virtual double mass() const = 0;
+  virtual lbm::RheologyStats rheology() const = 0;
+  virtual void fill(Record& r, const lbm::UnitConverter& uc, int walls) const = 0;
+  virtual Profile profile(const lbm::UnitConverter& uc) const = 0;
+  virtual FluidFrame frame(const lbm::UnitConverter&) const { return {}; }
+  virtual void save(io::StateWriter&) const { throw SimulationError("checkpoints of this fluid are not available yet"); }
+  virtual void restore(const io::StateReader&) { throw SimulationError("checkpoints of this fluid are not available yet"); }
+  // Coupled to the particles: step() then also advances the DEM (sub-cycled) and the fines.
+  virtual bool couples_particles() const { return false; }
+  // Wall time per stage of the coupled step so far (empty when not coupled).
+  virtual StageTimes stage_times() const { return {}; }
+  // Free surface: liquid depth [m] in the column at lattice x index (sum of fill, mean over y).
+  virtual double liquid_depth(int, const lbm::UnitConverter&) const { return 0.0; }
+};
+
+}  // namespace coupling
