@@ -5,7 +5,7 @@ add_dependencies(test_slope_impact slope_impact)
 # The study's trends (issue 7), outside CTest (hours on 2 cores): cases 2 and 6 of the sweep.
 #   cmake --build build --target test_slope_trends && ./build/tests/slope/test_slope_trends
 add_executable(test_slope_trends test_slope_trends.cpp)
-target_link_libraries(test_slope_trends PRIVATE debris_io GTest::gtest_main debris_flags)
+target_link_libraries(test_slope_trends PRIVATE GTest::gtest_main debris_flags)
 target_compile_definitions(test_slope_trends PRIVATE DEBRIS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                            SLOPE_IMPACT_EXE="$<TARGET_FILE:slope_impact>")
 add_dependencies(test_slope_trends slope_impact)

@@ -5,10 +5,11 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <string>
 
-#include "io/time_series.hpp"
 
 namespace {
 
