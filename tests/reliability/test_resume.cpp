@@ -1,7 +1,8 @@
 // Exact resume through `simulate` (issue 9): a run stopped half-way (--stop-at, SIGTERM or SIGKILL)
 // and resumed with --resume writes the same series.h5 as a run that was never stopped, bit for bit
-// (every dataset but wall_time), for a DEM-only and a plain-fluid scene. Also: the particle-overlap
-// watchdog and its diagnostic checkpoint, a full disk while checkpointing, resume without checkpoint.
+// (every dataset but wall_time), for a DEM-only, a plain-fluid and a free-surface scene. Also: the
+// particle-overlap watchdog and its diagnostic checkpoint, a full disk while checkpointing, resume
+// without checkpoint.
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <hdf5.h>
@@ -58,6 +59,14 @@ std::string fluid_scene(const std::string& end, const std::string& extra = "") {
   replace(t, "end = 4.0", "end = " + end);
   replace(t, "interval = 0.02", "interval = 0.005");
   return t + extra;
+}
+
+// A small water dam break on the free surface (Smagorinsky), 40 x 5 x 20 cells, `end` s long.
+std::string free_surface_scene(const std::string& end) {
+  return "[scene]\nname = \"fs_resume\"\n[domain]\nsize = [0.8, 0.1, 0.4]\ndx = 0.02\nslope_deg = 35.0\n"
+         "[effects]\nfluid = true\nfree_surface = true\nturbulence = \"smagorinsky\"\n"
+         "[fluid]\ndensity = 1000.0\nviscosity = 1.0e-3\n[[fluid.liquid]]\nmin = [0.0, 0.0, 0.0]\nmax = [0.3, 0.1, 0.2]\n"
+         "[time]\nend = " + end + "\nmax_velocity = 6.0\nlattice_velocity = 0.1\n[output]\ninterval = 0.005\n";
 }
 
 pid_t spawn(const std::vector<std::string>& args, const fs::path& log) {
@@ -150,6 +159,13 @@ TEST(Resume, PlainFluidRunResumedHalfWayIsBitForBitAndKeepsTwoCheckpoints) {
   EXPECT_EQ(difference(dir / "full/profile.h5", dir / "half/profile.h5"), "");
   EXPECT_EQ(io::list_checkpoints((dir / "full/checkpoints").string()).size(), 2u);
   EXPECT_EQ(io::list_checkpoints((dir / "half/checkpoints").string()).size(), 2u);
+  fs::remove_all(dir);
+}
+
+TEST(Resume, FreeSurfaceRunResumedHalfWayIsBitForBit) {
+  const auto dir = fresh_dir("free_surface");
+  ASSERT_NO_FATAL_FAILURE(full_and_resumed(dir, free_surface_scene("0.2"), "0.1"));
+  EXPECT_EQ(difference(dir / "full/series.h5", dir / "half/series.h5"), "");
   fs::remove_all(dir);
 }
 
