@@ -1,9 +1,8 @@
 #pragma once
 // Compile-time lattice loops and a fixed-width SIMD value, for the specialised stream-collide
 // kernel (lbm/stream_collide_simd.hpp).
-// - for_q<N>(f) calls f(std::integral_constant<int, i>) for i = 0..N-1: every lattice constant
-//   c_i, w_i is then a constant expression, and products with c = 0 or +-1 vanish at compile time
-//   (without -ffast-math the compiler may not drop 0*x or 1*x itself).
+// - for_q<N>(f) calls f(std::integral_constant<int, i>) for i = 0..N-1 (the 19 row loads and
+//   stores of a register of cells, each with its own pointer, unrolled at compile time).
 // - Vec<T> holds simd::bytes/sizeof(T) lanes over the GCC/Clang vector extensions; it has the
 //   arithmetic operators and a broadcast constructor, so that the formulas written for one cell
 //   (moments, equilibrium_shifted, BGK/TRT::collide) instantiate on a whole register of cells.
@@ -25,30 +24,6 @@ template <class F, int... I>
 template <int N, class F>
 [[gnu::always_inline]] inline void for_q(F&& f) {
   for_q_seq(f, std::make_integer_sequence<int, N>{});
-}
-
-// k * x for a compile-time lattice integer k, and r + k * x: exact shortcuts for k = 0, +-1.
-template <int k, class T>
-[[gnu::always_inline]] inline T times(T x) {
-  if constexpr (k == 1) return x;
-  else if constexpr (k == -1) return -x;
-  else return T(k) * x;
-}
-template <int k, class T>
-[[gnu::always_inline]] inline T add_times(T r, T x) {
-  if constexpr (k == 0) return r;
-  else if constexpr (k == 1) return r + x;
-  else if constexpr (k == -1) return r - x;
-  else return r + T(k) * x;
-}
-
-// a . v for a compile-time integer vector a (a lattice velocity), summing only its nonzero terms.
-template <int a0, int a1, int a2, class T>
-[[gnu::always_inline]] inline T dot_int(const T* v) {
-  if constexpr (a0 != 0) return add_times<a2>(add_times<a1>(times<a0>(v[0]), v[1]), v[2]);
-  else if constexpr (a1 != 0) return add_times<a2>(times<a1>(v[1]), v[2]);
-  else if constexpr (a2 != 0) return times<a2>(v[2]);
-  else return T(0);
 }
 
 namespace simd {

@@ -64,8 +64,10 @@ enum class Store { scalar, vector, stream, stream_halves };
 
 // Pull, update and store the cells k (one, or a register's width) of a span whose 19 source rows
 // (already shifted by -c_i) and 19 destination rows start at rin[i], rout[i]; `cell` is the index of k.
+// flatten: the lattice formulas are inlined here whatever the inliner's budget (T = Vec bodies are
+// large before unrolling), so the 19 registers of cells never go through memory.
 template <Store mode, class T, class Collision, class Force>
-[[gnu::always_inline]] inline void pull_update(const T* const* rin, T* const* rout, std::size_t k, std::size_t cell,
+[[gnu::flatten]] inline void pull_update(const T* const* rin, T* const* rout, std::size_t k, std::size_t cell,
                                                const FixedRates<T, Collision>& r, const Force& force) {
   using U = std::conditional_t<mode == Store::scalar, T, simd::Vec<T>>;
   U s[d3q19::Q];
