@@ -171,13 +171,19 @@ int main(int argc, char** argv) {
       }
       run.next_vdb_frame += sc.output.frame_interval;
     };
+    bool can_checkpoint = true;  // false once the run's solvers said they cannot be checkpointed
     auto checkpoint = [&]() {  // at the end of a step whose outputs are written
       clock.written(sim->time(), progress.elapsed());
       run.next_checkpoint = clock.next_time();
       run.wall_time = wall0 + progress.elapsed();
-      const auto f = simulate_app::rotate_checkpoint(out, sim->steps_done(), sc.checkpoint.keep, *sim, run);
-      std::fprintf(stderr, "simulate: checkpoint %s (%.1f MB in %.2f s)\n", f.path.c_str(), f.megabytes, f.seconds);
-      return f.path;
+      try {
+        const auto f = simulate_app::rotate_checkpoint(out, sim->steps_done(), sc.checkpoint.keep, *sim, run);
+        std::fprintf(stderr, "simulate: checkpoint %s (%.1f MB in %.2f s)\n", f.path.c_str(), f.megabytes, f.seconds);
+      } catch (const coupling::SimulationError& e) {  // the temporary is gone; the run goes on
+        std::fprintf(stderr, "simulate: no checkpoint: %s\n", e.what());
+        can_checkpoint = false;
+      }
+      return can_checkpoint;
     };
     try {
       if (!resumed) {
@@ -188,14 +194,15 @@ int main(int argc, char** argv) {
       while (sim->steps_done() < sim->total_steps()) {
         if (g_stop || (stop_at > 0 && sim->time() + 1e-12 >= stop_at)) {  // Ctrl-C / SIGTERM / --stop-at: the step is
           // finished; checkpoint, record it and stop cleanly
-          checkpoint();
+          const bool resumable = checkpoint();
           write_record(false);
           progress.finish();
           std::fprintf(stderr,
-                       "simulate: stopped (%s) at t = %g s (step %ld of %ld); the outputs so far are complete in %s.\n"
-                       "  resume with: simulate --resume %s\n",
+                       "simulate: stopped (%s) at t = %g s (step %ld of %ld); the outputs so far are complete in %s.\n",
                        g_stop ? (g_stop == SIGINT ? "SIGINT" : "SIGTERM") : "--stop-at", sim->time(), sim->steps_done(),
-                       sim->total_steps(), out.c_str(), out.c_str());
+                       sim->total_steps(), out.c_str());
+          if (resumable) std::fprintf(stderr, "  resume with: simulate --resume %s\n", out.c_str());
+          else std::fprintf(stderr, "  no checkpoint was written: this run cannot be resumed\n");
           status = 130;
           break;
         }
@@ -203,7 +210,8 @@ int main(int argc, char** argv) {
         if (sim->steps_done() % every == 0 || sim->steps_done() == sim->total_steps()) write_record();
         write_frame();
         write_vdb();
-        if (sc.checkpoint.enabled() && sim->steps_done() < sim->total_steps() && clock.due(sim->time(), progress.elapsed()))
+        if (sc.checkpoint.enabled() && can_checkpoint && sim->steps_done() < sim->total_steps() &&
+            clock.due(sim->time(), progress.elapsed()))
           checkpoint();
       }
     } catch (const coupling::WatchdogError& e) {
