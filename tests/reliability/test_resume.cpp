@@ -154,7 +154,7 @@ TEST(Resume, DemOnlyRunResumedHalfWayIsBitForBit) {
 
 TEST(Resume, PlainFluidRunResumedHalfWayIsBitForBitAndKeepsTwoCheckpoints) {
   const auto dir = fresh_dir("fluid");
-  ASSERT_NO_FATAL_FAILURE(full_and_resumed(dir, fluid_scene("0.04", "\n[checkpoint]\ninterval = 0.008\n"), "0.02"));
+  ASSERT_NO_FATAL_FAILURE(full_and_resumed(dir, fluid_scene("0.04", "\n[checkpoint]\ninterval = 0.015\n"), "0.02"));
   EXPECT_EQ(difference(dir / "full/series.h5", dir / "half/series.h5"), "");
   EXPECT_EQ(difference(dir / "full/profile.h5", dir / "half/profile.h5"), "");
   EXPECT_EQ(io::list_checkpoints((dir / "full/checkpoints").string()).size(), 2u);
