@@ -25,6 +25,7 @@ FinesModel::FinesModel(const lbm::Geometry& geometry, const std::vector<lbm::Spa
   } else {
     vnew_.assign(grid_.cells(), 0.0);
     scale_.assign(grid_.cells(), 0.0);
+    mark_.assign(grid_.cells(), 0);
   }
 }
 
@@ -74,7 +75,10 @@ void FinesModel::deposit_pending(const std::function<bool(std::size_t)>& holds_f
             const std::size_t c = grid_.index(q[0], q[1], q[2]);
             if (geo_.wall(c) != lbm::Geometry::kFluid || !holds_fluid(c)) continue;
             if (pass == 0) wsum += w;
-            else vf_[c] += (vol / cell_volume_) * (w / wsum);
+            else {
+              if (vf_[c] == 0.0) holders_.push_back(c);  // a new holder for the transport work list
+              vf_[c] += (vol / cell_volume_) * (w / wsum);
+            }
           }
     if (!(wsum > 0.0)) { keep.push_back({vol, x}); continue; }  // no fluid cell here: stays pending
     pending_ -= vol;

@@ -104,7 +104,10 @@ class FinesModel {
   std::vector<double> vf_;             // fines volume per cell, in cell volumes
   std::vector<double> v_;              // fines fraction v per cell (Eq. 1) as last pushed
   std::vector<double> efrac_;          // solid fraction E of the last coverage, per cell
-  std::vector<double> vnew_, scale_;   // transport scratch
+  std::vector<double> vnew_, scale_;   // transport scratch (scale_ is 0 outside the work list)
+  std::vector<std::size_t> holders_;   // transport: cells holding fines (vf != 0), in work-list order
+  std::vector<std::size_t> touched_;   // transport: this step's work list
+  std::vector<std::uint8_t> mark_;     // transport: in the work list
   std::vector<std::size_t> seeded_, seeded_now_;   // seed: cells of the last / current region
   std::vector<std::size_t> covered_prev_;           // cells of the last coverage (efrac_ reset)
   std::vector<std::uint8_t> block_on_;

@@ -126,89 +126,99 @@ void FinesModel::transport(Fluid& fluid) {
     }
     return -1;
   };
-  auto active = [&](std::size_t cell) {
-    if (vf_[cell] > 0.0) return true;
-    for (int i = 1; i < Q; ++i) {
-      const std::ptrdiff_t n = resolve(cell + off[i]);
-      if (n >= 0 && vf_[std::size_t(n)] > 0.0) return true;
-    }
-    return false;
-  };
   // net mass flux x -> x + c_i of the coming streaming step (weighted like the free surface's
   // mass exchange): phi_i = w (f_i(x) - f_ibar(x + c_i)), antisymmetric over the link
   auto flux = [&](std::size_t cell, int i, std::size_t n) {
     const double w = hooks::link_weight(fluid, cell, n);
     return w == 0.0 ? 0.0 : w * (fluid.population(i, cell) - fluid.population(opp[i], n));
   };
-  const std::size_t ns = spans_.size();
+  // Work list: the cells holding fines (holders_) and their fluid neighbours, each once. Only these
+  // can change this step; the rest of the domain costs nothing.
+  touched_.clear();
+  auto touch = [&](std::size_t cell) {
+    if (!mark_[cell]) { mark_[cell] = 1; touched_.push_back(cell); }
+  };
+  for (const std::size_t cell : holders_) {
+    touch(cell);
+    for (int i = 1; i < Q; ++i) {
+      const std::ptrdiff_t n = resolve(cell + off[i]);
+      if (n >= 0) touch(std::size_t(n));
+    }
+  }
+  const std::size_t nt = touched_.size();
   // pass 1: concentration per unit mass and the outflow limiter of each cell holding fines
-#pragma omp parallel for schedule(dynamic, 16)
-  for (std::size_t s = 0; s < ns; ++s)
-    for (std::uint32_t k = 0; k < spans_[s].length; ++k) {
-      const std::size_t cell = spans_[s].start + k;
-      scale_[cell] = 0.0;
-      if (!(vf_[cell] > 0.0)) continue;
-      const double mass = hooks::cell_mass(fluid, cell);
-      if (!(mass > 0.0)) continue;  // no fluid here (free surface): nothing flows out
-      const double conc = vf_[cell] / mass;
-      double out = 0.0;
-      for (int i = 1; i < Q; ++i) {
-        const std::ptrdiff_t n = resolve(cell + off[i]);
-        if (n < 0) continue;
-        const double phi = flux(cell, i, std::size_t(n));
-        if (phi > 0.0) out += phi * conc;
-      }
-      const double lim = out > vf_[cell] ? vf_[cell] / out : 1.0;
-      scale_[cell] = conc * lim;  // fines per unit mass leaving the cell
+#pragma omp parallel for schedule(static) if (nt > 4096)
+  for (std::size_t k = 0; k < nt; ++k) {
+    const std::size_t cell = touched_[k];
+    scale_[cell] = 0.0;
+    if (!(vf_[cell] > 0.0)) continue;
+    const double mass = hooks::cell_mass(fluid, cell);
+    if (!(mass > 0.0)) continue;  // no fluid here (free surface): nothing flows out
+    const double conc = vf_[cell] / mass;
+    double out = 0.0;
+    for (int i = 1; i < Q; ++i) {
+      const std::ptrdiff_t n = resolve(cell + off[i]);
+      if (n < 0) continue;
+      const double phi = flux(cell, i, std::size_t(n));
+      if (phi > 0.0) out += phi * conc;
     }
-  // pass 2: each link's flux, computed identically from both of its cells (exact antisymmetry)
-#pragma omp parallel for schedule(dynamic, 16)
-  for (std::size_t s = 0; s < ns; ++s)
-    for (std::uint32_t k = 0; k < spans_[s].length; ++k) {
-      const std::size_t cell = spans_[s].start + k;
-      vnew_[cell] = vf_[cell];
-      if (!active(cell)) continue;
-      double d = 0.0;
-      for (int i = 1; i < Q; ++i) {
-        const std::ptrdiff_t n = resolve(cell + off[i]);
-        if (n < 0) continue;
-        const double phi = flux(cell, i, std::size_t(n));
-        if (phi > 0.0) d -= phi * scale_[cell];
-        else if (phi < 0.0) d += (-phi) * scale_[std::size_t(n)];
-      }
-      vnew_[cell] = vf_[cell] + d;
+    const double lim = out > vf_[cell] ? vf_[cell] / out : 1.0;
+    scale_[cell] = conc * lim;  // fines per unit mass leaving the cell
+  }
+  // pass 2: each link's flux, computed identically from both of its cells (exact antisymmetry);
+  // scale_ is 0 outside the touched cells (reset below), so untouched neighbours give nothing
+#pragma omp parallel for schedule(static) if (nt > 4096)
+  for (std::size_t k = 0; k < nt; ++k) {
+    const std::size_t cell = touched_[k];
+    double d = 0.0;
+    for (int i = 1; i < Q; ++i) {
+      const std::ptrdiff_t n = resolve(cell + off[i]);
+      if (n < 0) continue;
+      const double phi = flux(cell, i, std::size_t(n));
+      if (phi > 0.0) d -= phi * scale_[cell];
+      else if (phi < 0.0) d += (-phi) * scale_[std::size_t(n)];
     }
-#pragma omp parallel for schedule(dynamic, 16)
-  for (std::size_t s = 0; s < ns; ++s)
-    for (std::uint32_t k = 0; k < spans_[s].length; ++k) {
-      const std::size_t cell = spans_[s].start + k;
-      const bool changed = vnew_[cell] != vf_[cell] || vf_[cell] > 0.0;
-      vf_[cell] = vnew_[cell];  // >= 0 by the limiter up to round-off (not clipped: exact totals)
-      if (changed) {
-        const double f = std::max(0.0, vf_[cell]), fl = (1.0 - efrac_[cell]) * hooks::fluid_share(fluid, cell);
-        push(fluid, cell, f > 0.0 ? f / (f + fl) : 0.0);
-      }
+    vnew_[cell] = vf_[cell] + d;
+  }
+  for (std::size_t k = 0; k < nt; ++k) {
+    const std::size_t cell = touched_[k];
+    const bool changed = vnew_[cell] != vf_[cell] || vf_[cell] > 0.0;
+    vf_[cell] = vnew_[cell];  // >= 0 by the limiter up to round-off (not clipped: exact totals)
+    if (changed) {
+      const double f = std::max(0.0, vf_[cell]), fl = (1.0 - efrac_[cell]) * hooks::fluid_share(fluid, cell);
+      push(fluid, cell, f > 0.0 ? f / (f + fl) : 0.0);
     }
+  }
   // Free surface: a cell that emptied this step hands its fines to its fluid neighbours (equally);
   // with none they wait there (still counted) until fluid comes back.
   if constexpr (requires { fluid.holds_fluid(std::size_t(0)); })
-    for (std::size_t s = 0; s < ns; ++s)
-      for (std::uint32_t k = 0; k < spans_[s].length; ++k) {
-        const std::size_t cell = spans_[s].start + k;
-        if (vf_[cell] == 0.0 || fluid.holds_fluid(cell)) continue;
-        std::ptrdiff_t nbs[Q];
-        int m = 0;
-        for (int i = 1; i < Q; ++i) {
-          const std::ptrdiff_t n = resolve(cell + off[i]);
-          if (n >= 0 && fluid.holds_fluid(std::size_t(n))) nbs[m++] = n;
-        }
-        if (m == 0) continue;
-        const double share = vf_[cell] / m;
-        for (int q = 0; q < m; ++q) vf_[std::size_t(nbs[q])] += share;
-        vf_[cell] = 0.0;
-        push(fluid, cell, 0.0);
-        ++stranded_moves_;
+    for (std::size_t k = 0; k < nt; ++k) {
+      const std::size_t cell = touched_[k];
+      if (vf_[cell] == 0.0 || fluid.holds_fluid(cell)) continue;
+      std::ptrdiff_t nbs[Q];
+      int m = 0;
+      for (int i = 1; i < Q; ++i) {
+        const std::ptrdiff_t n = resolve(cell + off[i]);
+        if (n >= 0 && fluid.holds_fluid(std::size_t(n))) nbs[m++] = n;
       }
+      if (m == 0) continue;
+      const double share = vf_[cell] / m;
+      for (int q = 0; q < m; ++q) {
+        const std::size_t nb = std::size_t(nbs[q]);
+        vf_[nb] += share;
+        if (!mark_[nb]) { mark_[nb] = 1; touched_.push_back(nb); }  // a new holder beyond the work list
+      }
+      vf_[cell] = 0.0;
+      push(fluid, cell, 0.0);
+      ++stranded_moves_;
+    }
+  // next step's holders; marks and limiter reset
+  holders_.clear();
+  for (const std::size_t cell : touched_) {
+    mark_[cell] = 0;
+    scale_[cell] = 0.0;
+    if (vf_[cell] != 0.0) holders_.push_back(cell);
+  }
 }
 
 }  // namespace coupling::fines

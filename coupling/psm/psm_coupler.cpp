@@ -69,32 +69,56 @@ void PsmCoupler::build(const dem::Particles& p) {
         if (!periodic_[a]) { lo[a] = std::max(lo[a], 1); hi[a] = std::min(hi[a], n[a]); }
       }
       const dem::Vec3 v = p.v[i], w = p.omega[i];
+      auto emit = [&](int x, int y, int z, double eps) {
+        const double d[3] = {x - cx[0], y - cx[1], z - cx[2]};
+        int q[3] = {x, y, z};
+        for (int a = 0; a < 3; ++a)
+          if (periodic_[a]) q[a] = ((q[a] - 1) % n[a] + n[a]) % n[a] + 1;
+        const std::size_t cell = grid_.index(q[0], q[1], q[2]);
+        if (geo_.wall(cell) != lbm::Geometry::kFluid) return false;
+        if (eps <= 0.0) return true;
+        Contribution c;
+        c.cell = cell;
+        c.particle = std::uint32_t(i);
+        c.slot = -1;
+        c.eps = eps;
+        // lever arm to the cell centre, clipped to the sphere (see psm_coupler.hpp)
+        dem::Vec3 rr{units_.length_to_si(d[0]), units_.length_to_si(d[1]), units_.length_to_si(d[2])};
+        const double rn = std::sqrt(dem::dot(rr, rr));
+        if (rn > p.radius[i]) rr = rr * (p.radius[i] / rn);
+        c.r[0] = rr.x; c.r[1] = rr.y; c.r[2] = rr.z;
+        const dem::Vec3 us = v + dem::cross(w, rr);
+        c.us[0] = units_.velocity_to_lattice(us.x);
+        c.us[1] = units_.velocity_to_lattice(us.y);
+        c.us[2] = units_.velocity_to_lattice(us.z);
+        L.push_back(c);
+        return true;
+      };
+      if (r <= prm_.cic_radius) {
+        // sphere within a cell: its volume on the 8 nearest cell centres, trilinear weights,
+        // renormalised over the fluid cells among them (exact volume, smooth in position)
+        const int b[3] = {int(std::floor(cx[0])), int(std::floor(cx[1])), int(std::floor(cx[2]))};
+        const double f[3] = {cx[0] - b[0], cx[1] - b[1], cx[2] - b[2]};
+        const double vol = 4.0 / 3.0 * 3.14159265358979323846 * r * r * r;
+        double wt[8], wsum = 0.0;
+        for (int k = 0; k < 8; ++k) {
+          wt[k] = ((k & 1) ? f[0] : 1.0 - f[0]) * ((k & 2) ? f[1] : 1.0 - f[1]) * ((k & 4) ? f[2] : 1.0 - f[2]);
+          int q[3] = {b[0] + (k & 1), b[1] + ((k >> 1) & 1), b[2] + ((k >> 2) & 1)};
+          for (int a = 0; a < 3; ++a)
+            if (periodic_[a]) q[a] = ((q[a] - 1) % n[a] + n[a]) % n[a] + 1;
+          if (geo_.wall(grid_.index(q[0], q[1], q[2])) != lbm::Geometry::kFluid) wt[k] = 0.0;
+          wsum += wt[k];
+        }
+        if (wsum > 0.0)
+          for (int k = 0; k < 8; ++k)
+            if (wt[k] > 0.0) emit(b[0] + (k & 1), b[1] + ((k >> 1) & 1), b[2] + ((k >> 2) & 1), vol * wt[k] / wsum);
+        continue;
+      }
       for (int z = lo[2]; z <= hi[2]; ++z)
         for (int y = lo[1]; y <= hi[1]; ++y)
           for (int x = lo[0]; x <= hi[0]; ++x) {
-            const double d[3] = {x - cx[0], y - cx[1], z - cx[2]};
-            const double eps = sphere_cell_fraction(d[0], d[1], d[2], r, sub);
-            if (eps <= 0.0) continue;
-            int q[3] = {x, y, z};
-            for (int a = 0; a < 3; ++a)
-              if (periodic_[a]) q[a] = ((q[a] - 1) % n[a] + n[a]) % n[a] + 1;
-            const std::size_t cell = grid_.index(q[0], q[1], q[2]);
-            if (geo_.wall(cell) != lbm::Geometry::kFluid) continue;
-            Contribution c;
-            c.cell = cell;
-            c.particle = std::uint32_t(i);
-            c.slot = -1;
-            c.eps = eps;
-            // lever arm to the cell centre, clipped to the sphere (see psm_coupler.hpp)
-            dem::Vec3 rr{units_.length_to_si(d[0]), units_.length_to_si(d[1]), units_.length_to_si(d[2])};
-            const double rn = std::sqrt(dem::dot(rr, rr));
-            if (rn > p.radius[i]) rr = rr * (p.radius[i] / rn);
-            c.r[0] = rr.x; c.r[1] = rr.y; c.r[2] = rr.z;
-            const dem::Vec3 us = v + dem::cross(w, rr);
-            c.us[0] = units_.velocity_to_lattice(us.x);
-            c.us[1] = units_.velocity_to_lattice(us.y);
-            c.us[2] = units_.velocity_to_lattice(us.z);
-            L.push_back(c);
+            const double eps = sphere_cell_fraction(x - cx[0], y - cx[1], z - cx[2], r, sub);
+            if (eps > 0.0) emit(x, y, z, eps);
           }
     }
   }

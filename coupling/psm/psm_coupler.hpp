@@ -43,6 +43,11 @@ namespace coupling::psm {
 
 struct PsmParams {
   int subcells = 5;                        // sub-cells per axis in a boundary cell (n^3 samples)
+  // Spheres of radius <= cic_radius cells (smaller than a cell: the coarse slope-impact lattice)
+  // put their volume on the 8 nearest cell centres with trilinear weights instead of the sampled
+  // overlap: exact volume, smooth in position, 8 contributions (the sampled overlap of a sphere of
+  // d = 1 cell costs ~50 cells x n^3 samples). 0 switches it off.
+  double cic_radius = 0.5;
   std::array<double, 3> origin{0, 0, 0};   // SI position of the lattice's lower corner
 };
 

@@ -103,7 +103,7 @@ TEST(SlopeImpact, OutputsReopen) {
   }
   EXPECT_TRUE(fines);
   EXPECT_TRUE(solid);
-  EXPECT_TRUE(fs::exists(d / "frames/fluid_0002.vdb"));  // t = 0, 0.4, 0.8 s
+  EXPECT_TRUE(fs::exists(d / "frames/fluid_0004.vdb"));  // t = 0, 0.4, ..., 1.6 s
 }
 
 TEST(SlopeImpact, CaseOnALatticeSceneIsRefusedAndWritesNothing) {
