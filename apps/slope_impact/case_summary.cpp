@@ -72,9 +72,14 @@ std::string csv_header(const CaseSummary& c) {
 }
 
 std::string csv_row(const CaseSummary& c) {
-  std::string r = "\"" + c.label + "\"";
-  for (const auto& [k, v] : fields(c)) r += "," + (std::isfinite(v) ? num(v) : std::string(""));
-  return r + "\n";
+  std::string r(1, '"');  // built by appends (GCC 12 warns falsely on a literal + string chain here)
+  r.append(c.label).push_back('"');
+  for (const auto& [k, v] : fields(c)) {
+    r.push_back(',');
+    if (std::isfinite(v)) r.append(num(v));
+  }
+  r.push_back('\n');
+  return r;
 }
 
 std::string json_object(const CaseSummary& c, const std::string& indent) {

@@ -172,9 +172,10 @@ TEST(SimulateApp, FreeSurfaceRunWritesVdbFramesThatReadBack) {
   const auto f0 = io::read_vdb_frame((out / "frames/fluid_0000.vdb").string());
   EXPECT_EQ(f0.voxels.size(), 10000u);
   ASSERT_FALSE(f0.scalars.empty());
-  for (const auto& g : f0.scalars)
-    if (g.name == "fill")
-      for (float v : g.values) EXPECT_TRUE(v >= 0.0f && v <= 1.0f);
+  for (const auto& g : f0.scalars) {
+    if (g.name != "fill") continue;
+    for (float v : g.values) EXPECT_TRUE(v >= 0.0f && v <= 1.0f);
+  }
   EXPECT_TRUE(fs::exists(out / "frames/fluid_0001.vdb"));
   fs::remove_all(dir);
 }
