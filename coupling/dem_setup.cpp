@@ -6,6 +6,7 @@
 
 #include "coupling/simulation.hpp"
 #include "dem/packing.hpp"
+#include "dem/packing_cache.hpp"
 
 namespace coupling {
 
@@ -91,15 +92,18 @@ DemSetup build_dem(const scene::Scene& s) {
     prm.breakage.seed = s.particles.seed;
     prm.breakage.force_scale = std::pow(s.particles.young_scale, -0.4);  // dem/README.md: impact peaks ~ s^(2/5)
   }
-  const double du = mats[mu].diameter, db = mats[mb].diameter;
+  // coarse graining (packing = table2): diameters x k, counts / k^3, so every volume ratio (and
+  // the Table 2 v_fines) is kept; k = 1 is the paper's grain size
+  const double k = s.particles.packing == "table2" ? s.particles.grain_scale : 1.0;
+  const double du = k * mats[mu].diameter, db = k * mats[mb].diameter;
   std::vector<dem::ParticleInit> ps;
   std::ostringstream rep;
   if (s.particles.packing == "table2") {
     const auto& c = dem::table2_case(s.particles.table2_case);
     dem::PackingSpec spec;
     spec.box_size = {s.channel.release_length, W, s.channel.release_height};
-    spec.n_unbreakable = c.n_unbreakable;
-    spec.n_breakable = c.n_breakable;
+    spec.n_unbreakable = int(std::lround(c.n_unbreakable / (k * k * k)));
+    spec.n_breakable = int(std::lround(c.n_breakable / (k * k * k)));
     spec.d_unbreakable = du;
     spec.d_breakable = db;
     spec.material_unbreakable = mu;
@@ -107,10 +111,19 @@ DemSetup build_dem(const scene::Scene& s) {
     spec.seed = s.particles.seed;
     const double th = s.domain.slope_deg * M_PI / 180.0;
     spec.gravity_direction = {std::sin(th), 0.0, -std::cos(th)};
-    const auto r = dem::pack_release_box(mats, spec);
+    dem::CachedPacking cp;
+    try {
+      cp = dem::pack_release_box_cached(mats, spec, s.particles.packing_cache);
+    } catch (const std::runtime_error& e) {
+      throw SimulationError(s.file + ": key 'particles.packing_cache': " + e.what() +
+                            " (delete the file to settle anew, or set packing_cache = \"\" to bypass the cache)");
+    }
+    const dem::PackingResult& r = cp.result;
     ps = r.particles;
-    rep << "Table 2 case " << c.id << ": " << c.n_unbreakable << " unbreakable + " << c.n_breakable
-        << " breakable, packing fraction " << r.fraction_bulk << " (bulk), bed height " << r.bed_height << " m, settled "
+    rep << "Table 2 case " << c.id << ": " << spec.n_unbreakable << " unbreakable + " << spec.n_breakable << " breakable";
+    if (k != 1.0) rep << " (coarse grained x" << k << ": d = " << du << " / " << db << " m)";
+    rep << (cp.from_cache ? ", read from " + cp.file : cp.file.empty() ? std::string() : ", settled and saved to " + cp.file)
+        << ", packing fraction " << r.fraction_bulk << " (bulk), bed height " << r.bed_height << " m, settled "
         << r.settle_time << " s" << (r.converged ? "" : " (NOT converged)");
   } else {
     ps = lattice_fill(s, mu, mb, du, db);

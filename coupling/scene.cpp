@@ -147,6 +147,9 @@ Scene parse_scene(const SceneReader& reader) {
     s.particles.packing = pt.choice_or("packing", "lattice", {"lattice", "table2"});
     if (s.particles.packing == "table2") {
       s.particles.table2_case = int(pt.integer("case", 1, 8));
+      s.particles.grain_scale = pt.number_or("grain_scale", 1.0, {1.0, 4.0}, "");
+      const std::string cache = pt.string_or("packing_cache", "data/packings");
+      s.particles.packing_cache = cache.empty() ? cache : resolve_path(cache, s.file);
     } else {
       s.particles.n_unbreakable = pt.integer_or("n_unbreakable", 0, 0, 1L << 40);
       s.particles.n_breakable = pt.integer_or("n_breakable", 0, 0, 1L << 40);

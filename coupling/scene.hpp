@@ -82,6 +82,8 @@ struct ParticleSet {
   std::string materials_file;          // resolved path (data/materials/table1.toml by default)
   std::string packing = "lattice";     // table2 (exact Table 2 counts, settled) | lattice (jittered, no settling)
   int table2_case = 1;                 // 1..8 with packing = table2
+  double grain_scale = 1.0;            // packing = table2: diameters x k, counts / k^3 (coarse graining; v_fines kept)
+  std::string packing_cache;           // resolved directory of cached settled packings ("" = off)
   long n_unbreakable = 0, n_breakable = 0;  // with packing = lattice
   std::uint64_t seed = 1;
   double young_scale = 1.0;            // multiplies Young's moduli (accuracy for time, dem/README.md)

@@ -8,6 +8,7 @@ add_library(debris_dem STATIC
   breakage.cpp
   dem_system.cpp
   packing.cpp
+  packing_cache.cpp
   wall_load.cpp
 )
 target_include_directories(debris_dem PUBLIC ${PROJECT_SOURCE_DIR})

@@ -14,6 +14,7 @@ struct CaseSummary {
   std::string label;
   int case_id = 0;
   double smoothing = 0;                                   // s, width of the centred moving average
+  double dx = 0, young_scale = 1, grain_scale = 1;        // resolution the case ran at (m, -, -)
   double a_t = 0, a_f = 0, b_t = 0, b_f = 0;              // peaks A and B: time [s], force [N]
   std::optional<double> c_t, c_f;                         // peak C, when there is one
   double f_total_max = 0, f_solid_max = 0, f_fluid_max = 0;  // N, smoothed

@@ -2,7 +2,7 @@
 //   slope_impact --case N --out DIR      one Table 2 case (N = 1..8) of data/scenes/slope_impact.toml
 //   slope_impact --sweep --out DIR       all eight (or --cases 2,6), DIR/case_N/ each + the sweep
 //   slope_impact --scene FILE --out DIR  any channel scene (e.g. dry granular, pure water)
-// Options change the scene's resolution and effects: --dx, --end, --young-scale, --fines.
+// Options change the scene's resolution and effects: --dx, --end, --young-scale, --grain-scale, --fines.
 // Bad input exits 2 and writes nothing; a tripped watchdog exits 3; an output error exits 4.
 #include <CLI/CLI.hpp>
 
@@ -21,7 +21,7 @@
 namespace {
 
 struct Overrides {
-  double dx = 0, end = 0, young_scale = 0;
+  double dx = 0, end = 0, young_scale = 0, grain_scale = 0;
   std::string fines;
 };
 
@@ -43,6 +43,11 @@ scene::Scene case_scene(scene::Scene s, int case_id, const Overrides& o) {
   if (o.young_scale > 0) {
     if (!s.effects.particles) throw scene::SceneError("--young-scale: the scene has no particles");
     s.particles.young_scale = o.young_scale;
+  }
+  if (o.grain_scale > 0) {
+    if (!s.effects.particles || s.particles.packing != "table2")
+      throw scene::SceneError("--grain-scale: needs a scene with particles and packing = \"table2\"");
+    s.particles.grain_scale = o.grain_scale;
   }
   if (!o.fines.empty()) {
     if (o.fines != "off" && !(s.effects.breakage && s.effects.fluid && s.effects.particles))
@@ -77,6 +82,9 @@ int main(int argc, char** argv) {
   app.add_option("--dx", ov.dx, "lattice spacing [m] (overrides the scene)")->check(CLI::Range(1e-4, 1.0));
   app.add_option("--end", ov.end, "simulated time [s] (overrides the scene)")->check(CLI::Range(1e-3, 100.0));
   app.add_option("--young-scale", ov.young_scale, "factor on Young's moduli (overrides the scene)")->check(CLI::Range(1e-8, 1.0));
+  app.add_option("--grain-scale", ov.grain_scale,
+                 "coarse graining k of a Table 2 case: diameters x k, counts / k^3 (overrides the scene)")
+      ->check(CLI::Range(1.0, 4.0));
   app.add_option("--fines", ov.fines, "fines mode: off, seed or transport (overrides the scene)")
       ->check(CLI::IsMember({"off", "seed", "transport"}));
   app.add_option("--smoothing", smoothing, "width of the centred moving average of the forces [s]")->check(CLI::Range(0.0, 10.0));
@@ -123,7 +131,12 @@ int main(int argc, char** argv) {
     try {
       std::filesystem::create_directories(dir);
       const auto series = slope::run_case(sc, dir, {!no_frames, label});
-      const auto sum = slope::summarize(series, id, v_table2, smoothing);
+      auto sum = slope::summarize(series, id, v_table2, smoothing);
+      sum.dx = sc.effects.fluid ? sc.domain.dx : 0.0;
+      if (sc.effects.particles) {
+        sum.young_scale = sc.particles.young_scale;
+        sum.grain_scale = sc.particles.packing == "table2" ? sc.particles.grain_scale : 1.0;
+      }
       slope::write_summary(dir, sum, series);
       io::write_text_atomically(dir + "/scene_used.txt", "scene " + sc.file + ", " + label + "\n");
       summaries.push_back(sum);
