@@ -21,6 +21,7 @@
 #include <cmath>
 #include <memory>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "coupling/fines/fines_model.hpp"
@@ -73,6 +74,13 @@ class CoupledStepT {
   // Hydrodynamic force/torque of the last step per particle slot (SI).
   const std::vector<dem::Vec3>& hydro_force() const { return force_; }
   const std::vector<dem::Vec3>& hydro_torque() const { return torque_; }
+
+  // Checkpoints (coupling/coupled_step_state.hpp): the sub-step choice and the fines model. The
+  // coverage and the hydrodynamic forces are rebuilt from the particles by the next step.
+  template <class Archive>
+  void save_state(Archive& a, const std::string& prefix) const;
+  template <class Archive>
+  void restore_state(const Archive& a, const std::string& prefix);
 
  private:
   void choose_substeps();

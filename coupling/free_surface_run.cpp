@@ -5,6 +5,7 @@
 #include <sstream>
 #include <vector>
 
+#include "coupling/coupled_step_state.hpp"
 #include "coupling/fluid_run.hpp"
 #include "io/state_archive.hpp"
 #include "lbm/free_surface/free_surface_state.hpp"
@@ -53,11 +54,24 @@ struct FreeSurfaceRunT final : Simulation::FluidRun {
     return solver.grid().cells() * (2 * 19 * sizeof(T) + 24 + 2 * sizeof(T) * (mult.empty() ? 0 : 1));
   }
   double mass() const override { return solver.total_mass(); }
+  // Checkpoints: the solver, the per-cell fields the fines set (caller-owned, so not the solver's)
+  // and the coupled step's own state; the particles are the Simulation's (dem/).
   void save(io::StateWriter& w) const override {
-    if (coupled) throw SimulationError("checkpoints of free-surface runs coupled to particles are not available yet");
     solver.save_state(w, "free_surface");
+    if (!mult.empty()) {
+      w.put("free_surface/viscosity_multiplier", mult);
+      w.put("free_surface/fluid_density", dens);
+    }
+    if (coupled) coupled->save_state(w, "coupling");
   }
-  void restore(const io::StateReader& r) override { solver.restore_state(r, "free_surface"); }
+  void restore(const io::StateReader& r) override {
+    solver.restore_state(r, "free_surface");
+    if (!mult.empty()) {  // in place: the solver and the relaxation hold pointers to them
+      r.get("free_surface/viscosity_multiplier", mult.data(), mult.size());
+      r.get("free_surface/fluid_density", dens.data(), dens.size());
+    }
+    if (coupled) coupled->restore_state(r, "coupling");
+  }
   lbm::RheologyStats rheology() const override { return {}; }
 
   void fill(Record& r, const lbm::UnitConverter& uc, int nwalls) const override {

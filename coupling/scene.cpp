@@ -216,28 +216,4 @@ Scene parse_scene(const SceneReader& reader) {
 
 Scene load_scene(const std::string& path) { return parse_scene(SceneReader::from_file(path)); }
 
-void check_size(const Scene& s, double max_bytes) {
-  double cells = 1;
-  for (int d = 0; d < 3; ++d) cells *= std::round(s.domain.size[d] / s.domain.dx) + 2.0;
-  const double fluid_bytes = s.effects.fluid ? cells * (s.collision.precision == "float" ? 4.0 : 8.0) * 19 * 2 + cells * 2 : 0.0;
-  // ~ 600 B per particle: SoA state, neighbour lists with contact histories, linked cells
-  const double particle_bytes = 600.0 * double(s.particles.n_unbreakable + s.particles.n_breakable);
-  if (particle_bytes > max_bytes) {
-    std::ostringstream o;
-    o.precision(3);
-    o << s.file << ": key 'particles.n_unbreakable': " << double(s.particles.n_unbreakable + s.particles.n_breakable)
-      << " particles would need about " << particle_bytes / 1e9 << " GB, more than the " << max_bytes / 1e9
-      << " GB allowed; use fewer particles";
-    throw SceneError(o.str());
-  }
-  const double bytes = fluid_bytes;
-  if (bytes > max_bytes) {
-    std::ostringstream o;
-    o.precision(3);
-    o << s.file << ": key 'domain.dx': " << cells << " cells would need " << bytes / 1e9 << " GB for the fluid alone, more than the "
-      << max_bytes / 1e9 << " GB allowed; use a coarser dx or a smaller domain";
-    throw SceneError(o.str());
-  }
-}
-
 }  // namespace scene

@@ -131,7 +131,8 @@ struct Scene {
 Scene load_scene(const std::string& path);
 Scene parse_scene(const SceneReader& reader);
 
-// Refuses scenes too large to allocate, before anything is allocated.
-void check_size(const Scene& s, double max_bytes);
+// Refuses scenes whose estimated memory (coupling/scene_memory.hpp) exceeds max_bytes, before
+// anything is allocated; the SceneError names the memory needed and `limit` (what max_bytes is).
+void check_size(const Scene& s, double max_bytes, const std::string& limit = "allowed");
 
 }  // namespace scene

@@ -8,6 +8,7 @@
 #include "coupling/fluid_run.hpp"
 #include "coupling/free_surface_run.hpp"
 #include "coupling/overlap_watchdog.hpp"
+#include "coupling/scene_memory.hpp"
 #include "dem/system_state.hpp"
 #include "io/state_archive.hpp"
 #include "lbm/fluid_solver_state.hpp"
@@ -122,7 +123,8 @@ Simulation::Simulation(const scene::Scene& s) : scene_(s) {
     unavailable(s, "effects.particles", "particles = true with the fluid but without effects.free_surface (PSM in the plain core: "
                                         "coupling/coupled_step.hpp, not assembled here)");
 
-  scene::check_size(s, 16e9);  // before anything is allocated
+  const auto cap = scene::memory_cap();  // before anything is allocated (coupling/scene_memory.hpp)
+  scene::check_size(s, cap.bytes, "of " + cap.source);
   if (e.particles) {
     auto d = build_dem(s);
     dem_ = std::move(d.system);

@@ -32,6 +32,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <functional>
+#include <string>
 #include <vector>
 
 #include "dem/vec3.hpp"
@@ -87,6 +88,13 @@ class FinesModel {
   double fines_in_cell(std::size_t cell) const { return vf_.empty() ? 0.0 : vf_[cell] * cell_volume_; }
   double fraction(std::size_t cell) const;  // v of the cell (Eq. 1)
   FinesStats stats() const;
+
+  // Checkpoints (coupling/fines/fines_state.hpp): fines per cell, the fractions last pushed, the
+  // work lists, pending events and totals. E per cell and the scratch are rebuilt by update().
+  template <class Archive>
+  void save_state(Archive& a, const std::string& prefix) const;
+  template <class Archive>
+  void restore_state(const Archive& a, const std::string& prefix);
 
  private:
   template <class Fluid>

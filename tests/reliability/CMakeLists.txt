@@ -6,3 +6,7 @@ target_compile_definitions(test_resume PRIVATE SIMULATE_EXE="$<TARGET_FILE:simul
 add_dependencies(test_resume simulate)
 debris_add_test(test_checkpoint_scene SOURCES test_checkpoint_scene.cpp LIBS debris_coupling TIMEOUT 30)
 debris_add_test(test_overlap_watchdog SOURCES test_overlap_watchdog.cpp LIBS debris_coupling TIMEOUT 30)
+debris_add_test(test_resume_coupled SOURCES test_resume_coupled.cpp LIBS debris_io hdf5::hdf5 TIMEOUT 300)
+target_compile_definitions(test_resume_coupled PRIVATE SIMULATE_EXE="$<TARGET_FILE:simulate>")
+add_dependencies(test_resume_coupled simulate)
+debris_add_test(test_memory_estimate SOURCES test_memory_estimate.cpp LIBS debris_coupling TIMEOUT 60)

@@ -3,43 +3,18 @@
 // (every dataset but wall_time), for a DEM-only, a plain-fluid and a free-surface scene. Also: the
 // particle-overlap watchdog and its diagnostic checkpoint, a full disk while checkpointing, resume
 // without checkpoint.
-#include <fcntl.h>
 #include <gtest/gtest.h>
-#include <hdf5.h>
 #include <signal.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <chrono>
-#include <cstring>
-#include <filesystem>
-#include <fstream>
 #include <thread>
 
 #include "io/checkpoint.hpp"
-#include "io/time_series.hpp"
+#include "simulate_runs.hpp"
 
-namespace fs = std::filesystem;
+using namespace resume_test;
 
 namespace {
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return std::string((std::istreambuf_iterator<char>(in)), {});
-}
-
-fs::path fresh_dir(const std::string& name) {
-  const fs::path p = fs::temp_directory_path() / ("debris_resume_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(p);
-  fs::create_directories(p);
-  return p;
-}
-
-void replace(std::string& text, const std::string& a, const std::string& b) {
-  const auto at = text.find(a);
-  ASSERT_NE(at, std::string::npos) << a;
-  text.replace(at, a.size(), b);
-}
 
 // The granular collapse with 400 spheres, `end` s long (about 3 s of wall time per simulated s).
 std::string dem_scene(const std::string& end, const std::string& extra = "") {
@@ -67,73 +42,6 @@ std::string free_surface_scene(const std::string& end) {
          "[effects]\nfluid = true\nfree_surface = true\nturbulence = \"smagorinsky\"\n"
          "[fluid]\ndensity = 1000.0\nviscosity = 1.0e-3\n[[fluid.liquid]]\nmin = [0.0, 0.0, 0.0]\nmax = [0.3, 0.1, 0.2]\n"
          "[time]\nend = " + end + "\nmax_velocity = 6.0\nlattice_velocity = 0.1\n[output]\ninterval = 0.005\n";
-}
-
-pid_t spawn(const std::vector<std::string>& args, const fs::path& log) {
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    ::dup2(fd, 1);
-    ::dup2(fd, 2);
-    std::vector<char*> argv{const_cast<char*>(SIMULATE_EXE)};
-    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-    argv.push_back(nullptr);
-    ::execv(SIMULATE_EXE, argv.data());
-    ::_exit(127);
-  }
-  return pid;
-}
-
-int wait_exit(pid_t pid) {  // exit code, or -signal
-  int st = 0;
-  ::waitpid(pid, &st, 0);
-  return WIFEXITED(st) ? WEXITSTATUS(st) : -WTERMSIG(st);
-}
-
-int run(const std::vector<std::string>& args, const fs::path& log) { return wait_exit(spawn(args, log)); }
-
-std::vector<std::string> datasets(const std::string& path) {
-  std::vector<std::string> names;
-  const hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
-  if (f < 0) return names;
-  H5G_info_t info;
-  H5Gget_info(f, &info);
-  for (hsize_t k = 0; k < info.nlinks; ++k) {
-    char name[256];
-    H5Lget_name_by_idx(f, ".", H5_INDEX_NAME, H5_ITER_INC, k, name, sizeof name, H5P_DEFAULT);
-    names.push_back(name);
-  }
-  H5Fclose(f);
-  return names;
-}
-
-// "" if every dataset but wall_time holds the same bits in both files, else the first difference.
-std::string difference(const fs::path& a, const fs::path& b) {
-  const auto na = datasets(a.string()), nb = datasets(b.string());
-  if (na.empty() || na != nb) return "different dataset lists in " + a.string() + " and " + b.string();
-  for (const auto& n : na) {
-    if (n == "wall_time") continue;
-    const auto x = io::read_column(a.string(), n), y = io::read_column(b.string(), n);
-    if (x.size() != y.size()) return n + ": " + std::to_string(x.size()) + " vs " + std::to_string(y.size()) + " rows";
-    for (std::size_t k = 0; k < x.size(); ++k)
-      if (std::memcmp(&x[k], &y[k], sizeof(double)) != 0)
-        return n + "[" + std::to_string(k) + "]: " + std::to_string(x[k]) + " vs " + std::to_string(y[k]);
-  }
-  return "";
-}
-
-std::string out_arg(const fs::path& p) { return p.string(); }
-
-// Runs scene `text` whole into dir/full, and into dir/half stopped at `stop_at` s and resumed.
-void full_and_resumed(const fs::path& dir, const std::string& text, const std::string& stop_at) {
-  std::ofstream(dir / "scene.toml") << text;
-  const std::string scene = (dir / "scene.toml").string();
-  ASSERT_EQ(run({"--scene", scene, "--out", out_arg(dir / "full"), "--no-plots"}, dir / "full.log"), 0) << slurp(dir / "full.log");
-  ASSERT_EQ(run({"--scene", scene, "--out", out_arg(dir / "half"), "--no-plots", "--stop-at", stop_at}, dir / "half.log"), 130)
-      << slurp(dir / "half.log");
-  EXPECT_NE(slurp(dir / "half.log").find("resume with: simulate --resume " + (dir / "half").string()), std::string::npos);
-  EXPECT_NE(difference(dir / "full/series.h5", dir / "half/series.h5"), "") << "the stopped run already has everything";
-  ASSERT_EQ(run({"--resume", out_arg(dir / "half"), "--no-plots"}, dir / "resume.log"), 0) << slurp(dir / "resume.log");
 }
 
 }  // namespace
