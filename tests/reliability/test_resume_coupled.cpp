@@ -1,9 +1,9 @@
 // Exact resume of a coupled run (issue 9): the miniature slope impact (free surface + Smagorinsky,
 // PSM spheres, sub-cycled DEM, breakage, fines transport), shortened, run whole and stopped
-// half-way + resumed through `simulate`. The series, the profile and the checkpoint both runs write
-// after the stop (every state array: populations, per-cell fields, fines, particles and contact
-// histories) must be the same bits. The crushing strength is lowered so that spheres break and
-// fines are in the fluid before the stop.
+// half-way + resumed through `simulate`, with fines transported and seeded. The series, the
+// profile and the checkpoint both runs write after the stop (every state array: populations,
+// per-cell fields, fines, particles and contact histories) must be the same bits. The crushing
+// strength is lowered so that spheres break and fines are in the fluid before the stop.
 #include <gtest/gtest.h>
 
 #include "io/checkpoint.hpp"
@@ -13,8 +13,9 @@ using namespace resume_test;
 
 namespace {
 
-std::string mini_scene() {
+std::string mini_scene(const std::string& fines = "transport") {
   std::string t = slurp(fs::path(DEBRIS_SOURCE_DIR) / "data/scenes/slope_impact_mini.toml");
+  replace(t, "fines = \"transport\"", "fines = \"" + fines + "\"");
   replace(t, "end = 1.6", "end = 0.3");
   replace(t, "crushing_strength = 1.0e4", "crushing_strength = 2.0e2");
   replace(t, "frame_interval = 0.4", "frame_interval = 1.0");
@@ -22,27 +23,35 @@ std::string mini_scene() {
   return t + "\n[checkpoint]\ninterval = 0.25\n";
 }
 
-}  // namespace
-
-TEST(ResumeCoupled, SlopeImpactMiniResumedHalfWayIsBitForBit) {
-  const auto dir = fresh_dir("coupled");
-  ASSERT_NO_FATAL_FAILURE(full_and_resumed(dir, mini_scene(), "0.15"));
+// Runs the miniature whole and stopped at 0.15 s + resumed; checks that the stop's checkpoint held
+// broken spheres and fines (in the fines dataset `fines_list`), and that the outputs and the
+// checkpoint both runs write at t = 0.25 s are the same bits.
+void expect_bitwise_resume(const std::string& name, const std::string& fines, const std::string& fines_list) {
+  const auto dir = fresh_dir(name);
+  ASSERT_NO_FATAL_FAILURE(full_and_resumed(dir, mini_scene(fines), "0.15"));
   EXPECT_EQ(difference(dir / "full/series.h5", dir / "half/series.h5"), "");
   EXPECT_EQ(difference(dir / "full/profile.h5", dir / "half/profile.h5"), "");
-
-  // the stop's checkpoint held broken spheres and fines in the fluid (the state under test)
   const auto half = io::list_checkpoints((dir / "half/checkpoints").string());
   ASSERT_EQ(half.size(), 2u);  // t = 0.25 (newest) and the stop at 0.15
   {
     io::CheckpointReader stop(half[1]);
     EXPECT_GT(stop.value<double>("dem/system/broken_volume"), 0.0);
-    EXPECT_GT(stop.size("coupling/fines/holders"), 0u);
+    EXPECT_GT(stop.size("coupling/fines/" + fines_list), 0u);
     EXPECT_GT(stop.size("free_surface/fluid_density"), 0u);
   }
-  // the checkpoint at t = 0.25 of both runs: the whole state, bit for bit
   const auto full = io::list_checkpoints((dir / "full/checkpoints").string());
   ASSERT_EQ(full.size(), 1u);
   ASSERT_EQ(fs::path(full[0]).filename(), fs::path(half[0]).filename());
   EXPECT_EQ(checkpoint_difference(full[0], half[0], {"run/wall_time", "run/series"}), "");
   fs::remove_all(dir);
+}
+
+}  // namespace
+
+TEST(ResumeCoupled, SlopeImpactMiniWithFinesTransportResumedHalfWayIsBitForBit) {
+  expect_bitwise_resume("coupled_transport", "transport", "holders");
+}
+
+TEST(ResumeCoupled, SlopeImpactMiniWithSeededFinesResumedHalfWayIsBitForBit) {
+  expect_bitwise_resume("coupled_seed", "seed", "seeded");
 }
