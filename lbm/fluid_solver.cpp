@@ -20,7 +20,7 @@ FluidSolver<T>::FluidSolver(Geometry geometry, const FluidParams& params)
   if (!(params_.tau > 0.5)) throw std::invalid_argument("FluidSolver: tau must exceed 1/2");
   const Grid& g = geometry_.grid();
   f_.allocate(g.cells(), 0);
-  g_.allocate(g.cells(), 2048 + 96);  // the second buffer sits half a page off the first
+  g_.allocate(g.cells(), 2048 + 128);  // half a page (+2 lines) off the first, 64-byte aligned
   bounce_back_ = BounceBack(geometry_);
   spans_ = geometry_.fluid_spans();
   for (const auto& s : spans_) fluid_cells_ += s.length;

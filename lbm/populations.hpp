@@ -10,6 +10,8 @@
 #include <cstring>
 #include <new>
 
+#include <sys/mman.h>
+
 #include "lbm/d3q19.hpp"
 
 namespace lbm {
@@ -32,8 +34,14 @@ class Populations {
     constexpr std::size_t page = 4096, stagger = 192;  // 3 cache lines between array starts
     const std::size_t bytes = ((n * sizeof(T) + page - 1) / page) * page + stagger;
     const std::size_t total = bytes * d3q19::Q + page + extra_stagger + 64;
-    block_ = static_cast<unsigned char*>(std::aligned_alloc(page, ((total + page - 1) / page) * page));
+    // Large blocks on 2 MiB boundaries, advised to transparent huge pages before the first touch:
+    // 38 streams over 4 KiB pages cost TLB misses and restart the hardware prefetchers at every
+    // page (measured 1.3-1.5x on the kernel, docs/performance.md). The advice is only a hint.
+    const std::size_t align = total >= (std::size_t(8) << 20) ? (std::size_t(2) << 20) : page;
+    const std::size_t alloc = (total + align - 1) / align * align;
+    block_ = static_cast<unsigned char*>(std::aligned_alloc(align, alloc));
     if (!block_) throw std::bad_alloc();
+    if (align > page) madvise(block_, alloc, MADV_HUGEPAGE);
     for (int i = 0; i < d3q19::Q; ++i)
       a_[i] = reinterpret_cast<T*>(block_ + extra_stagger + std::size_t(i) * bytes + 64 - sizeof(T));
     for (int i = 0; i < d3q19::Q; ++i) std::memset(a_[i], 0, n * sizeof(T));

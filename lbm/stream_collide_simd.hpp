@@ -84,6 +84,8 @@ template <Store mode, class T, class Collision, class Force>
   });
 }
 
+inline constexpr std::size_t kAhead = 2;  // prefetch distance in spans
+
 template <Store mode, class T, class Collision, class Force>
 void stream_collide_spans(const Grid& g, const Populations<T>& src, Populations<T>& dst, const std::vector<Span>& spans,
                           const Collision& col, T omega, const Force& force) {
@@ -108,11 +110,20 @@ void stream_collide_spans(const Grid& g, const Populations<T>& src, Populations<
         rin[i] = src[i] + (std::ptrdiff_t(base) + pull[i]);
         rout[i] = dst[i] + base;
       }
+      // Software prefetch of the source rows kAhead spans on, one line per array and register:
+      // 38 streams per thread outrun the hardware prefetchers (docs/performance.md). The last spans
+      // prefetch their own rows (harmless, no branch in the loop).
+      const T* rpf[Q];
+      const std::size_t ahead = sp + kAhead < nspans ? spans[sp + kAhead].start : base;
+      for (int i = 0; i < Q; ++i) rpf[i] = src[i] + (std::ptrdiff_t(ahead) + pull[i]);
       std::size_t k = 0;
       if constexpr (streaming)  // scalar head up to alignment
         for (; k < n && !simd::aligned(rout[0] + k, align); ++k)
           pull_update<Store::scalar>(rin, rout, k, base + k, rates, force_t);
-      for (; k + W <= n; k += W) pull_update<mode>(rin, rout, k, base + k, rates, force_t);
+      for (; k + W <= n; k += W) {
+        for_q<d3q19::Q>([&](auto i) __attribute__((always_inline)) { __builtin_prefetch(rpf[i] + k, 0, 3); });
+        pull_update<mode>(rin, rout, k, base + k, rates, force_t);
+      }
       for (; k < n; ++k) pull_update<Store::scalar>(rin, rout, k, base + k, rates, force_t);
     }
     if constexpr (streaming) stream_fence();

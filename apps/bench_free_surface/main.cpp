@@ -3,6 +3,7 @@
 // the same dam break in a box with twice the gas volume (tank made taller). Prints, asserts nothing.
 //   bench_free_surface [cells_per_a=48] [span=16] [steps=100] [repeats=3]
 // MLUPS are quoted over liquid+interface cells (the work done) and over all cells of the box.
+// The load average is printed: on a shared machine compare ratios of one run.
 #include <omp.h>
 
 #include <algorithm>
@@ -12,6 +13,7 @@
 #include <memory>
 #include <vector>
 
+#include "apps/bench_lbm/load_average.hpp"
 #include "lbm/fluid_solver.hpp"
 #include "lbm/free_surface/free_surface_solver.hpp"
 #include "lbm/rheology/smagorinsky.hpp"
@@ -21,6 +23,8 @@ using namespace lbm;
 using clk = std::chrono::steady_clock;
 
 namespace {
+
+void print_load(const char* when) { std::printf("load average %s: %s\n", when, load_average().c_str()); }
 
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
@@ -68,11 +72,21 @@ double time_steps(FsSolver& s, int steps, double& active) {
   return std::chrono::duration<double>(clk::now() - t0).count() / steps;
 }
 
-double time_plain(const Box& b, int steps, int repeats) {
+// The plain core on the same box, all cells fluid at hydrostatic rest: with a constant tau (its
+// specialised kernel), or with the free surface's Smagorinsky LES (the same relaxation provider).
+double time_plain(const Box& b, int steps, int repeats, bool les) {
   FluidParams p;
-  p.tau = b.tau < 0.51 ? 0.51 : b.tau;  // the plain core has no LES: a stable constant tau, same kernel cost
+  p.tau = les ? b.tau : std::max(b.tau, 0.51);
   p.gravity = {0.0, 0.0, -b.g};
+  if (les) {
+    p.rheology.smagorinsky = true;
+    p.rheology.smagorinsky_constant = 0.17;
+  }
   FluidSolver<double> s(Geometry(Grid(b.nx, b.ny, b.nz), {false, true, false}, {0, 1, 2, 2, 2, 3}), p);
+  s.initialize([&](int, int, int z, double& rho, std::array<double, 3>& u) {
+    rho = 1.0 + 3.0 * b.g * (b.nz - (z - 0.5));
+    u = {0.0, 0.0, 0.0};
+  });
   for (int k = 0; k < 5; ++k) s.step();
   std::vector<double> t;
   for (int r = 0; r < repeats; ++r) {
@@ -94,6 +108,7 @@ int main(int argc, char** argv) {
   const Box base = make_box(N, span, 2.5);
   // Twice the gas volume: gas = 5a*2.5a - 2a^2 = 10.5 a^2 per unit span -> 21 a^2, height 4.6 a.
   const Box tall = make_box(N, span, 4.6);
+  print_load("before");
   std::printf("bench_free_surface: a/dx = %d, span %d, threads %d, tau - 1/2 = %.2e (water) with Smagorinsky C_s = 0.17\n", N,
               span, omp_get_max_threads(), base.tau - 0.5);
   std::printf("box %d x %d x %d = %.2f M cells; tall box %d x %d x %d = %.2f M cells\n", base.nx, base.ny, base.nz,
@@ -111,14 +126,17 @@ int main(int argc, char** argv) {
   }
   const double tb = median(r_base), tt = median(r_tall);
   struct { double active, cells; } fb{ab, double(base.nx) * base.ny * base.nz};
-  const double tp = time_plain(base, steps, repeats);
+  const double tp = time_plain(base, steps, repeats, false), tl = time_plain(base, steps, repeats, true);
   std::printf("free surface (dam break):  %.3f ms/step, %.0f liquid+interface cells: %.1f MLUPS over active cells, %.1f MLUPS over all cells\n",
               tb * 1e3, fb.active, fb.active / tb / 1e6, fb.cells / tb / 1e6);
-  std::printf("plain fluid core, same box (all cells fluid): %.3f ms/step: %.1f MLUPS\n", tp * 1e3, fb.cells / tp / 1e6);
-  std::printf("free surface per active cell vs plain core per cell: %.2f x the cost\n", (tb / fb.active) / (tp / fb.cells));
+  std::printf("plain fluid core, same box (all cells fluid), constant tau: %.3f ms/step: %.1f MLUPS\n", tp * 1e3, fb.cells / tp / 1e6);
+  std::printf("plain fluid core, same box, same Smagorinsky LES:     %.3f ms/step: %.1f MLUPS\n", tl * 1e3, fb.cells / tl / 1e6);
+  std::printf("free surface per active cell vs plain core per cell: %.2f x the cost (constant tau), %.2f x (same LES)\n",
+              (tb / fb.active) / (tp / fb.cells), (tb / fb.active) / (tl / fb.cells));
   std::printf("doubled gas volume: %.3f ms/step (%.0f active cells) vs %.3f ms/step (%.0f): median chunk ratio %.3f (limit 1.15)\n",
               tt * 1e3, at, tb * 1e3, ab, median(ratio));
   std::printf("  chunk ratios:");
   for (double r : ratio) std::printf(" %.3f", r);
   std::printf("\n");
+  print_load("after");
 }

@@ -1,6 +1,8 @@
 // bench_lbm: MLUPS of the plain stream-collide kernel (BGK, TRT; double, float; 1 and 2 threads)
 // on a periodic box, against the ceiling of its own access pattern measured in the same run:
-// a copy of 19 arrays into 19 others of the same size with streaming stores. Prints, asserts nothing.
+// a copy of 19 arrays into 19 others of the same size with streaming stores, the 19 advancing
+// together row by row as in the kernel (and, for reference, one array after the other). Prints,
+// asserts nothing.
 //   bench_lbm [N=128] [steps=30] [repeats=3] [stores=both|stream|normal]
 // The load average is printed before and after: on a shared machine compare fractions of one run.
 #include <omp.h>
@@ -14,8 +16,10 @@
 #include <string>
 #include <vector>
 
+#include "apps/bench_lbm/load_average.hpp"
 #include "lbm/fluid_solver.hpp"
 #include "lbm/populations.hpp"
+#include "lbm/simd.hpp"
 #include "lbm/streaming_store.hpp"
 
 using namespace lbm;
@@ -23,22 +27,18 @@ using clk = std::chrono::steady_clock;
 
 namespace {
 
-std::string load_average() {
-  std::ifstream f("/proc/loadavg");
-  std::string a, b, c;
-  f >> a >> b >> c;
-  return f ? a + " " + b + " " + c : std::string("unknown");
-}
-
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   return v[v.size() / 2];
 }
 
-// Ceiling: each "update" reads 19 values and writes 19 (no read-for-ownership with streaming stores).
+// Ceilings: each "update" reads 19 values and writes 19 (no read-for-ownership with streaming stores).
+// The buffers are allocated like the solver's (Populations: staggered arrays, huge pages).
+// Sequential: one array after the other over the whole box (2 streams at a time, STREAM-like): a
+// reference only, it is not the kernel's access pattern.
 template <class T>
-double copy_ceiling_mlups(std::size_t n, int steps, int repeats) {
-  Populations<T> a(n, 0), b(n, 2048 + 96);
+double sequential_copy_mlups(std::size_t n, int steps, int repeats) {
+  Populations<T> a(n, 0), b(n, 2048 + 128);
   for (int i = 0; i < d3q19::Q; ++i) std::fill(a[i], a[i] + n, T(i));
   std::vector<double> r;
   for (int rep = 0; rep < repeats; ++rep) {
@@ -56,6 +56,47 @@ double copy_ceiling_mlups(std::size_t n, int steps, int repeats) {
     r.push_back(double(n) * steps / std::chrono::duration<double>(clk::now() - t0).count() / 1e6);
   }
   return median(r);
+}
+
+// The kernel's own pattern: the same x-rows of interior cells, all 19 arrays advancing together
+// (38 streams per thread), each read at the kernel's pull offset -c_i, register loads and aligned
+// streaming register stores; with the kernel's software prefetch (rows 2 ahead) or without.
+// The ceiling is the faster of the two, measured in alternation.
+template <class T>
+double interleaved_copy_mlups(int N, int steps, int repeats) {
+  using V = simd::Vec<T>;
+  constexpr std::size_t W = std::size_t(V::width);
+  const Grid g(N, N, N);
+  Populations<T> a(g.cells(), 0), b(g.cells(), 2048 + 128);
+  for (int i = 0; i < d3q19::Q; ++i) std::fill(a[i], a[i] + g.cells(), T(i));
+  std::vector<std::size_t> rows;
+  for (int z = 1; z <= N; ++z)
+    for (int y = 1; y <= N; ++y) rows.push_back(g.index(1, y, z));
+  std::ptrdiff_t pull[d3q19::Q];
+  for (int i = 0; i < d3q19::Q; ++i) pull[i] = -g.offset(d3q19::c[i][0], d3q19::c[i][1], d3q19::c[i][2]);
+  const std::size_t n = std::size_t(N) / W * W;  // whole registers (the kernel's scalar tail aside)
+  auto sweep = [&](bool prefetch) {
+#pragma omp parallel for schedule(static)
+    for (std::size_t r = 0; r < rows.size(); ++r) {
+      const std::size_t base = rows[r], ahead = rows[std::min(r + 2, rows.size() - 1)];
+      for (std::size_t k = 0; k < n; k += W)
+        for (int i = 0; i < d3q19::Q; ++i) {
+          if (prefetch) __builtin_prefetch(a[i] + std::ptrdiff_t(ahead + k) + pull[i], 0, 3);
+          V::load(a[i] + std::ptrdiff_t(base + k) + pull[i]).stream(b[i] + base + k);
+        }
+    }
+    stream_fence();
+    a.swap(b);
+  };
+  std::vector<double> r[2];
+  for (int rep = 0; rep < repeats; ++rep)
+    for (int pf = 0; pf < 2; ++pf) {
+      sweep(pf);  // warm-up
+      const auto t0 = clk::now();
+      for (int s = 0; s < steps; ++s) sweep(pf);
+      r[pf].push_back(double(rows.size() * n) * steps / std::chrono::duration<double>(clk::now() - t0).count() / 1e6);
+    }
+  return std::max(median(r[0]), median(r[1]));
 }
 
 template <class T>
@@ -97,8 +138,14 @@ int main(int argc, char** argv) {
   std::printf("bytes per cell update: 19 loads + 19 streaming stores = %zu B (double), %zu B (float)\n",
               2 * 19 * sizeof(double), 2 * 19 * sizeof(float));
   std::printf("load average (1, 5, 15 min): %s\n", load_average().c_str());
-  std::printf("%-8s %-6s %-8s %8s %12s %14s %10s\n", "kernel", "prec", "threads", "stores", "MLUPS", "ceiling MLUPS",
-              "fraction");
+  std::printf("ceiling: the kernel's pattern (19 rows in step, pull offsets, streaming stores); seq: the arrays one after\n"
+              "the other (STREAM-like copy, a reference only)\n");
+  std::printf("%-6s %-6s %-7s %-6s %8s %9s %8s %9s %8s %8s\n", "kernel", "prec", "threads", "stores", "MLUPS", "ceiling",
+              "fraction", "seq copy", "fraction", "GB/s");
+  auto row = [](const char* name, const char* prec, int threads, bool nt, double m, double ceil, double seq, int bytes) {
+    std::printf("%-6s %-6s %-7d %-6s %8.1f %9.1f %7.0f%% %9.1f %7.0f%% %8.1f\n", name, prec, threads, nt ? "stream" : "normal",
+                m, ceil, 100 * m / ceil, seq, 100 * m / seq, m * 1e6 * bytes / 1e9);
+  };
   for (int threads : {1, 2}) {
     omp_set_num_threads(threads);
     for (bool nt : {true, false}) {
@@ -106,14 +153,14 @@ int main(int argc, char** argv) {
       for (CollisionModel m : {CollisionModel::bgk, CollisionModel::trt}) {
         const char* name = m == CollisionModel::bgk ? "BGK" : "TRT";
         // each ceiling is measured next to its kernel, so that both see the same machine load
-        const double ceil_d = copy_ceiling_mlups<double>(cells, steps, repeats);
+        const double seq_d = sequential_copy_mlups<double>(cells, steps, repeats);
+        const double ceil_d = interleaved_copy_mlups<double>(N, steps, repeats);
         const double md = kernel_mlups<double>(N, m, steps, repeats, nt);
-        const double ceil_f = copy_ceiling_mlups<float>(cells, steps, repeats);
+        row(name, "double", threads, nt, md, ceil_d, seq_d, 304);
+        const double seq_f = sequential_copy_mlups<float>(cells, steps, repeats);
+        const double ceil_f = interleaved_copy_mlups<float>(N, steps, repeats);
         const double mf = kernel_mlups<float>(N, m, steps, repeats, nt);
-        std::printf("%-8s %-6s %-8d %8s %12.1f %14.1f %9.0f%%  (%.1f GB/s)\n", name, "double", threads, nt ? "stream" : "normal",
-                    md, ceil_d, 100 * md / ceil_d, md * 1e6 * 304 / 1e9);
-        std::printf("%-8s %-6s %-8d %8s %12.1f %14.1f %9.0f%%  (%.1f GB/s)\n", name, "float", threads, nt ? "stream" : "normal",
-                    mf, ceil_f, 100 * mf / ceil_f, mf * 1e6 * 152 / 1e9);
+        row(name, "float", threads, nt, mf, ceil_f, seq_f, 152);
       }
     }
   }

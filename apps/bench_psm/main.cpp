@@ -10,9 +10,12 @@
 #include <random>
 #include <vector>
 
+#include "apps/bench_lbm/load_average.hpp"
 #include "coupling/coupled_step.hpp"
 
 namespace {
+
+void print_load(const char* when) { std::printf("load average %s: %s\n", when, load_average().c_str()); }
 using clk = std::chrono::steady_clock;
 double secs(clk::time_point a) { return std::chrono::duration<double>(clk::now() - a).count(); }
 
@@ -117,10 +120,12 @@ int main(int argc, char** argv) {
   const int steps = argc > 2 ? std::atoi(argv[2]) : 40;
   const int np = argc > 3 ? std::atoi(argv[3]) : 200;
   const double d = argc > 4 ? std::atof(argv[4]) : 8.0;
+  print_load("before");
   std::printf("bench_psm: %d threads\n", omp_get_max_threads());
   kernel_cost<double>(n, steps, lbm::CollisionModel::trt, "double TRT");
   kernel_cost<double>(n, steps, lbm::CollisionModel::bgk, "double BGK");
   kernel_cost<float>(n, steps, lbm::CollisionModel::trt, "float TRT");
   coupled(n, steps, np, d);
+  print_load("after");
   return 0;
 }

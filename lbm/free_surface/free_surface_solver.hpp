@@ -237,6 +237,7 @@ class FreeSurfaceSolver {
   std::vector<T> rho_;
   std::array<std::vector<T>, 3> u_;
   std::vector<std::uint8_t> row_active_;  // per (y,z) row of the grid
+  std::vector<std::uint8_t> near_wall_;   // 1 where a link may end in a wall (static; see setup)
   std::vector<Span> spans_;
   std::size_t spans_rows_ = 0, active_cells_ = 0;
   std::vector<std::pair<std::size_t, std::size_t>> periodic_pairs_;  // (ghost, image), by image row
@@ -274,7 +275,7 @@ void FreeSurfaceSolver<T, Relax>::setup() {
   if (!(p_.hysteresis >= 0.0 && p_.hysteresis < 0.5)) throw std::invalid_argument("FreeSurfaceSolver: hysteresis must be in [0, 0.5)");
   if (!(p_.rho_gas > 0.0)) throw std::invalid_argument("FreeSurfaceSolver: rho_gas must be positive");
   f_.allocate(g.cells(), 0);
-  g_.allocate(g.cells(), 2048 + 96);
+  g_.allocate(g.cells(), 2048 + 128);  // half a page (+2 lines) off f_, 64-byte aligned
   flags_.assign(g.cells(), fs::kWall);
   mass_.assign(g.cells(), 0.0);
   fill_.assign(g.cells(), 0.0);
@@ -307,6 +308,23 @@ void FreeSurfaceSolver<T, Relax>::setup() {
   tl_fill_.resize(omp_get_max_threads());
   tl_empty_.resize(omp_get_max_threads());
   static_spans_ = geo_.fluid_spans();
+  // Cells none of whose links can end in a wall (walls are static; a periodic ghost is a wall only
+  // if its image is): their liquid runs take the kernel's bulk path, without per-link flag tests.
+  near_wall_.assign(g.cells(), 1);
+  auto may_be_wall = [&](std::size_t nb) {
+    const auto w = geo_.wall(nb);
+    if (w == Geometry::kFluid) return false;
+    if (w != Geometry::kPeriodic) return true;
+    const auto q = g.coords(nb);
+    return geo_.wall(geo_.periodic_image(q[0], q[1], q[2])) != Geometry::kFluid;
+  };
+  for (const auto& sp : static_spans_)
+    for (std::uint32_t k = 0; k < sp.length; ++k) {
+      const std::size_t cell = sp.start + k;
+      bool w = false;
+      for (int i = 1; i < d3q19::Q; ++i) w = w || may_be_wall(cell + g.offset(d3q19::c[i][0], d3q19::c[i][1], d3q19::c[i][2]));
+      near_wall_[cell] = w;
+    }
 }
 
 template <class T, class Relax>
@@ -430,7 +448,45 @@ void FreeSurfaceSolver<T, Relax>::kernel(const Col& col) {
       out[i] = g_[i];
     }
     const std::uint8_t* flags = flags_.data();
+    const std::uint8_t* near_wall = near_wall_.data();
     const double* fill = fill_.data();
+    auto liquid_run = [&](std::size_t c0, std::size_t n, auto walls) __attribute__((always_inline)) {
+#pragma GCC ivdep
+      for (std::size_t q = 0; q < n; ++q) {
+        const std::size_t cell = c0 + q;
+        T s[Q], seq[Q], j[3], u[3], F[3], drho;
+        double dm = 0.0;
+        s[0] = in[0][cell];
+#pragma GCC unroll 18
+        for (int i = 1; i < Q; ++i) {
+          const T fo = in[opp[i]][cell];
+          const T fin = in[i][cell - off[i]];
+          if constexpr (decltype(walls)::value) {
+            const bool wall = (flags[cell - off[i]] & fs::kWall) != 0;  // half-way bounce-back
+            s[i] = wall ? fo : fin;
+            dm += wall ? 0.0 : double(fin) - double(fo);  // (1a) full exchange
+          } else {
+            s[i] = fin;
+            dm += double(fin) - double(fo);
+          }
+        }
+        mass_[cell] += dm;
+        moments(s, drho, j);
+        const T rho = T(1) + drho;
+        F[0] = rho * grav[0]; F[1] = rho * grav[1]; F[2] = rho * grav[2];
+        const T inv_rho = T(1) / rho;
+        u[0] = (j[0] + T(0.5) * F[0]) * inv_rho;
+        u[1] = (j[1] + T(0.5) * F[1]) * inv_rho;
+        u[2] = (j[2] + T(0.5) * F[2]) * inv_rho;
+        equilibrium_shifted(drho, rho, u, seq);
+        const T omega = relax_t(cell, s, seq, rho, u, F);
+        col_t.collide(s, seq, omega, u, F);
+#pragma GCC unroll 19
+        for (int i = 0; i < Q; ++i) out[i][cell] = s[i];
+        rho_[cell] = rho;
+        u_[0][cell] = u[0]; u_[1][cell] = u[1]; u_[2][cell] = u[2];
+      }
+    };
 #pragma omp for schedule(dynamic, 16)
     for (std::size_t sp = 0; sp < nspans; ++sp) {
       const std::size_t base = spans_[sp].start, len = spans_[sp].length;
@@ -438,40 +494,18 @@ void FreeSurfaceSolver<T, Relax>::kernel(const Col& col) {
       while (k < len) {
         // Runs of liquid cells take a branch-free path that the compiler vectorises across cells
         // (same structure as the plain core's kernel); interface cells take the general path.
+        // Bulk runs (no link can end in a wall) skip the per-link wall tests: with them the byte
+        // flags make GCC take 64 cells per register, more than most runs hold.
         std::size_t k1 = k;
-        while (k1 < len && flags[base + k1] == fs::kLiquid) ++k1;
+        while (k1 < len && flags[base + k1] == fs::kLiquid && !near_wall[base + k1]) ++k1;
         if (k1 > k) {
-          const std::size_t c0 = base + k, n = k1 - k;
-#pragma GCC ivdep
-          for (std::size_t q = 0; q < n; ++q) {
-            const std::size_t cell = c0 + q;
-            T s[Q], seq[Q], j[3], u[3], F[3], drho;
-            double dm = 0.0;
-            s[0] = in[0][cell];
-#pragma GCC unroll 18
-            for (int i = 1; i < Q; ++i) {
-              const T fo = in[opp[i]][cell];
-              const T fin = in[i][cell - off[i]];
-              const bool wall = (flags[cell - off[i]] & fs::kWall) != 0;  // half-way bounce-back
-              s[i] = wall ? fo : fin;
-              dm += wall ? 0.0 : double(fin) - double(fo);  // (1a) full exchange
-            }
-            mass_[cell] += dm;
-            moments(s, drho, j);
-            const T rho = T(1) + drho;
-            F[0] = rho * grav[0]; F[1] = rho * grav[1]; F[2] = rho * grav[2];
-            const T inv_rho = T(1) / rho;
-            u[0] = (j[0] + T(0.5) * F[0]) * inv_rho;
-            u[1] = (j[1] + T(0.5) * F[1]) * inv_rho;
-            u[2] = (j[2] + T(0.5) * F[2]) * inv_rho;
-            equilibrium_shifted(drho, rho, u, seq);
-            const T omega = relax_t(cell, s, seq, rho, u, F);
-            col_t.collide(s, seq, omega, u, F);
-#pragma GCC unroll 19
-            for (int i = 0; i < Q; ++i) out[i][cell] = s[i];
-            rho_[cell] = rho;
-            u_[0][cell] = u[0]; u_[1][cell] = u[1]; u_[2][cell] = u[2];
-          }
+          liquid_run(base + k, k1 - k, std::false_type{});
+          k = k1;
+          continue;
+        }
+        while (k1 < len && flags[base + k1] == fs::kLiquid && near_wall[base + k1]) ++k1;
+        if (k1 > k) {
+          liquid_run(base + k, k1 - k, std::true_type{});
           k = k1;
           continue;
         }
