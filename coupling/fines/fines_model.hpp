@@ -113,9 +113,11 @@ class FinesModel {
   std::vector<double> v_;              // fines fraction v per cell (Eq. 1) as last pushed
   std::vector<double> efrac_;          // solid fraction E of the last coverage, per cell
   std::vector<double> vnew_, scale_;   // transport scratch (scale_ is 0 outside the work list)
-  std::vector<std::size_t> holders_;   // transport: cells holding fines (vf != 0), in work-list order
+  std::vector<std::size_t> holders_;   // transport: cells holding fines (vf != 0), sorted after each transport
   std::vector<std::size_t> touched_;   // transport: this step's work list
   std::vector<std::uint8_t> mark_;     // transport: in the work list
+  std::vector<std::ptrdiff_t> link_nb_;  // transport scratch: per work-list cell and link, the neighbour (-1: none)
+  std::vector<double> link_phi_;       // transport scratch: ... and the link's mass flux
   std::vector<std::size_t> seeded_, seeded_now_;   // seed: cells of the last / current region
   std::vector<std::size_t> covered_prev_;           // cells of the last coverage (efrac_ reset)
   std::vector<std::uint8_t> block_on_;

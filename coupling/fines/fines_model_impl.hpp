@@ -146,37 +146,44 @@ void FinesModel::transport(Fluid& fluid) {
     }
   }
   const std::size_t nt = touched_.size();
-  // pass 1: concentration per unit mass and the outflow limiter of each cell holding fines
-#pragma omp parallel for schedule(static) if (nt > 4096)
+  constexpr int L = Q - 1;  // links per cell
+  if (link_nb_.size() < nt * L) {
+    link_nb_.resize(nt * L);
+    link_phi_.resize(nt * L);
+  }
+  std::ptrdiff_t* __restrict lnb = link_nb_.data();
+  double* __restrict lphi = link_phi_.data();
+  // pass 1: each link's neighbour and flux (kept for pass 2), and for a cell holding fines its
+  // concentration per unit mass times the outflow limiter
+#pragma omp parallel for schedule(static) if (nt > 2048)
   for (std::size_t k = 0; k < nt; ++k) {
     const std::size_t cell = touched_[k];
+    for (int i = 1; i < Q; ++i) {
+      const std::ptrdiff_t n = resolve(cell + off[i]);
+      lnb[k * L + i - 1] = n;
+      lphi[k * L + i - 1] = n < 0 ? 0.0 : flux(cell, i, std::size_t(n));
+    }
     scale_[cell] = 0.0;
     if (!(vf_[cell] > 0.0)) continue;
     const double mass = hooks::cell_mass(fluid, cell);
     if (!(mass > 0.0)) continue;  // no fluid here (free surface): nothing flows out
     const double conc = vf_[cell] / mass;
     double out = 0.0;
-    for (int i = 1; i < Q; ++i) {
-      const std::ptrdiff_t n = resolve(cell + off[i]);
-      if (n < 0) continue;
-      const double phi = flux(cell, i, std::size_t(n));
-      if (phi > 0.0) out += phi * conc;
-    }
+    for (int i = 0; i < L; ++i)
+      if (lphi[k * L + i] > 0.0) out += lphi[k * L + i] * conc;
     const double lim = out > vf_[cell] ? vf_[cell] / out : 1.0;
     scale_[cell] = conc * lim;  // fines per unit mass leaving the cell
   }
-  // pass 2: each link's flux, computed identically from both of its cells (exact antisymmetry);
+  // pass 2: each link's flux, the same value seen from both of its cells (exact antisymmetry);
   // scale_ is 0 outside the touched cells (reset below), so untouched neighbours give nothing
-#pragma omp parallel for schedule(static) if (nt > 4096)
+#pragma omp parallel for schedule(static) if (nt > 2048)
   for (std::size_t k = 0; k < nt; ++k) {
     const std::size_t cell = touched_[k];
     double d = 0.0;
-    for (int i = 1; i < Q; ++i) {
-      const std::ptrdiff_t n = resolve(cell + off[i]);
-      if (n < 0) continue;
-      const double phi = flux(cell, i, std::size_t(n));
+    for (int i = 0; i < L; ++i) {
+      const double phi = lphi[k * L + i];
       if (phi > 0.0) d -= phi * scale_[cell];
-      else if (phi < 0.0) d += (-phi) * scale_[std::size_t(n)];
+      else if (phi < 0.0) d += (-phi) * scale_[std::size_t(lnb[k * L + i])];
     }
     vnew_[cell] = vf_[cell] + d;
   }
@@ -212,13 +219,15 @@ void FinesModel::transport(Fluid& fluid) {
       push(fluid, cell, 0.0);
       ++stranded_moves_;
     }
-  // next step's holders; marks and limiter reset
+  // next step's holders in memory order (the work list then walks the grid forwards); marks and
+  // limiter reset
   holders_.clear();
   for (const std::size_t cell : touched_) {
     mark_[cell] = 0;
     scale_[cell] = 0.0;
     if (vf_[cell] != 0.0) holders_.push_back(cell);
   }
+  std::sort(holders_.begin(), holders_.end());
 }
 
 }  // namespace coupling::fines

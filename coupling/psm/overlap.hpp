@@ -14,7 +14,32 @@
 
 namespace coupling::psm {
 
-// (dx, dy, dz): cell centre minus sphere centre; r: sphere radius (both in cells).
+namespace detail {
+// The sampled sum over the n^3 sub-cells; N > 0 fixes n at compile time (unrolled), N = 0 is the
+// run-time n. Both evaluate the same expressions in the same order (identical results).
+template <int N>
+double sampled_fraction(double dx, double dy, double dz, double r, int n_runtime) {
+  const int n = N > 0 ? N : n_runtime;
+  auto sq = [](double v) { return v * v; };
+  const double h = 1.0 / n;
+  double px2[16], py2[16], pz2[16];
+  for (int a = 0; a < n; ++a) {
+    const double o = -0.5 + (a + 0.5) * h;
+    px2[a] = sq(dx + o); py2[a] = sq(dy + o); pz2[a] = sq(dz + o);
+  }
+  // (r - d)/h ~ (r^2 - d^2)/(2 r h): no square root per sample (same order of accuracy)
+  const double k2 = 1.0 / (2.0 * r * h), r2 = r * r;
+  double sum = 0.0;
+  for (int a = 0; a < n; ++a)
+    for (int b = 0; b < n; ++b) {
+      const double base = r2 - px2[a] - py2[b];
+      for (int k = 0; k < n; ++k) sum += std::clamp(0.5 + (base - pz2[k]) * k2, 0.0, 1.0);
+    }
+  return sum / double(n * n * n);
+}
+}  // namespace detail
+
+// (dx, dy, dz): cell centre minus sphere centre; r: sphere radius (both in cells); n in [1, 16].
 inline double sphere_cell_fraction(double dx, double dy, double dz, double r, int n) {
   const double ax = std::abs(dx), ay = std::abs(dy), az = std::abs(dz);
   auto sq = [](double v) { return v * v; };
@@ -25,20 +50,13 @@ inline double sphere_cell_fraction(double dx, double dy, double dz, double r, in
   const double rin = r - 0.5 * h * std::sqrt(3.0), rout = r + 0.5 * h * std::sqrt(3.0);
   if (far2 <= rin * rin) return 1.0;
   if (near2 >= rout * rout) return 0.0;
-  // (r - d)/h ~ (r^2 - d^2)/(2 r h): no square root per sample (same order of accuracy)
-  double px2[16], py2[16], pz2[16];
-  for (int a = 0; a < n; ++a) {
-    const double o = -0.5 + (a + 0.5) * h;
-    px2[a] = sq(dx + o); py2[a] = sq(dy + o); pz2[a] = sq(dz + o);
+  switch (n) {
+    case 2: return detail::sampled_fraction<2>(dx, dy, dz, r, n);
+    case 3: return detail::sampled_fraction<3>(dx, dy, dz, r, n);
+    case 4: return detail::sampled_fraction<4>(dx, dy, dz, r, n);
+    case 5: return detail::sampled_fraction<5>(dx, dy, dz, r, n);
+    default: return detail::sampled_fraction<0>(dx, dy, dz, r, n);
   }
-  const double k2 = 1.0 / (2.0 * r * h), r2 = r * r;
-  double sum = 0.0;
-  for (int a = 0; a < n; ++a)
-    for (int b = 0; b < n; ++b) {
-      const double base = r2 - px2[a] - py2[b];
-      for (int k = 0; k < n; ++k) sum += std::clamp(0.5 + (base - pz2[k]) * k2, 0.0, 1.0);
-    }
-  return sum / double(n * n * n);
 }
 
 }  // namespace coupling::psm
