@@ -3,6 +3,8 @@
 
 #include <openvdb/openvdb.h>
 
+#include "io/vdb_points.hpp"
+
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
@@ -58,6 +60,7 @@ void write_vdb_frame(const std::string& path, const VdbFrame& f) {
                    openvdb::Vec3s(v.values[k][0], v.values[k][1], v.values[k][2]));
     grids.push_back(g);
   }
+  if (f.points.size() > 0) grids.push_back(detail::make_point_grid(f.points, f.voxel_size));
   openvdb::MetaMap meta;
   meta.insertMeta("time", openvdb::DoubleMetadata(f.time));
   for (const auto& [k, val] : f.metadata) meta.insertMeta(k, openvdb::StringMetadata(val));
@@ -88,8 +91,15 @@ VdbFrame read_vdb_frame(const std::string& path) {
     if (auto t = meta->getMetadata<openvdb::DoubleMetadata>("time")) f.time = t->value();
     auto grids = file.getGrids();
     file.close();
-    if (grids->empty()) return f;
-    const auto& first = (*grids)[0];
+    for (const auto& base : *grids) detail::read_point_grid(base, f.points);
+    // the voxels: the active voxels of the first voxel (Float / Vec3S) grid
+    openvdb::GridBase::Ptr first;
+    for (const auto& base : *grids)
+      if (!first && (openvdb::gridPtrCast<openvdb::FloatGrid>(base) || openvdb::gridPtrCast<openvdb::Vec3SGrid>(base))) first = base;
+    if (!first) {
+      if (!grids->empty()) f.voxel_size = (*grids)[0]->voxelSize()[0];
+      return f;
+    }
     f.voxel_size = first->voxelSize()[0];
     const auto o = first->transform().indexToWorld(openvdb::Coord(0, 0, 0));
     f.origin = {o[0], o[1], o[2]};

@@ -11,9 +11,10 @@
 //   f.add_vector("velocity", velocities, "m/s");          // -> Vec3SGrid "velocity"
 //   io::write_vdb_frame("out/frame_000010.vdb", f);       // temp file + rename: never half-written
 //
-// More per-voxel grids (fines, solid_fraction, density) are further add_scalar/add_vector calls;
-// particles will be a further member (a point set with per-point attributes), written as an
-// OpenVDB PointDataGrid in the same file.
+// More per-voxel grids (fines, solid_fraction, density) are further add_scalar/add_vector calls.
+// Particles are `points` (position, radius, velocity, type per point), written as an OpenVDB
+// PointDataGrid named "particles" in the same file (attributes "P", "radius", "velocity", "type";
+// io/vdb_points.cpp). A frame may hold points only (no voxels).
 #include <array>
 #include <cstdint>
 #include <stdexcept>
@@ -43,6 +44,14 @@ struct VdbFrame {
   };
   std::vector<Scalar> scalars;
   std::vector<Vector> vectors;
+  struct Points {
+    std::vector<std::array<float, 3>> position;  // world, m
+    std::vector<float> radius;                   // m
+    std::vector<std::array<float, 3>> velocity;  // m/s
+    std::vector<std::int32_t> type;              // e.g. 0 unbreakable, 1 breakable
+    std::size_t size() const { return position.size(); }
+  };
+  Points points;                                              // empty: no point grid
   std::vector<std::pair<std::string, std::string>> metadata;  // file-level string metadata
   double time = 0.0;                                          // s, stored as file metadata "time"
 
@@ -60,7 +69,8 @@ struct VdbFrame {
 void write_vdb_frame(const std::string& path, const VdbFrame& frame);
 
 // Reads back a frame written by write_vdb_frame: the voxels are the active voxels of the first
-// grid, in a deterministic (sorted) order, and every FloatGrid / Vec3SGrid is sampled at them.
+// voxel grid, in a deterministic (sorted) order, and every FloatGrid / Vec3SGrid is sampled at
+// them; the points of a "particles" PointDataGrid are read in the grid's (voxel) order.
 VdbFrame read_vdb_frame(const std::string& path);
 
 // Summary of the grids in a file: (name, type, active voxel count).

@@ -26,19 +26,35 @@ void write_particles(const coupling::Simulation& sim, const std::string& path) {
                               {{"time", std::to_string(sim.time())}, {"types", "0 unbreakable, 1 breakable"}});
 }
 
-void write_fluid(const coupling::Simulation& sim, const std::string& path, const std::string& scene_name) {
-  const auto ff = sim.fluid_frame();
+// One OpenVDB frame: the fluid's grids over its liquid and interface voxels (free surface) and
+// the particles as a point grid (radius, velocity, type), whichever the scene has.
+void write_vdb(const coupling::Simulation& sim, const std::string& path, const std::string& scene_name, double voxel) {
   io::VdbFrame v;
-  v.voxel_size = ff.dx;
-  v.origin = ff.origin;
-  v.voxels = ff.ijk;
+  v.voxel_size = voxel;
   v.time = sim.time();
-  v.add_scalar("fill", ff.fill);
-  v.add_scalar("density", ff.density, "kg/m^3");
-  v.add_vector("velocity", ff.velocity, "m/s");
-  if (!ff.fines.empty()) v.add_scalar("fines", ff.fines);
-  if (!ff.solid.empty()) v.add_scalar("solid_fraction", ff.solid);
+  if (sim.has_free_surface()) {
+    const auto ff = sim.fluid_frame();
+    v.voxel_size = ff.dx;
+    v.origin = ff.origin;
+    v.voxels = ff.ijk;
+    v.add_scalar("fill", ff.fill);
+    v.add_scalar("density", ff.density, "kg/m^3");
+    v.add_vector("velocity", ff.velocity, "m/s");
+    if (!ff.fines.empty()) v.add_scalar("fines", ff.fines);
+    if (!ff.solid.empty()) v.add_scalar("solid_fraction", ff.solid);
+  }
+  if (sim.has_particles()) {
+    const auto pf = sim.particle_frame();
+    auto& P = v.points;
+    for (std::size_t k = 0; k < pf.x.size(); ++k) {
+      P.position.push_back({float(pf.x[k]), float(pf.y[k]), float(pf.z[k])});
+      P.radius.push_back(float(pf.radius[k]));
+      P.velocity.push_back({float(pf.vx[k]), float(pf.vy[k]), float(pf.vz[k])});
+      P.type.push_back(std::int32_t(pf.type[k]));
+    }
+  }
   v.metadata.push_back({"scene", scene_name});
+  v.metadata.push_back({"particle_types", "0 unbreakable, 1 breakable"});
   try {
     io::write_vdb_frame(path, v);
   } catch (const io::VdbError& e) {
@@ -149,9 +165,10 @@ CaseSeries run_case(const scene::Scene& sc, const std::string& out, const RunOpt
       std::snprintf(name, sizeof name, "/particles_%04ld.h5", frames);
       write_particles(sim, out + name);
     }
-    if (sim.has_free_surface()) {
-      std::snprintf(name, sizeof name, "/frames/fluid_%04ld.vdb", frames);
-      write_fluid(sim, out + name, sc.name);
+    if (sim.has_free_surface() || sim.has_particles()) {
+      // fluid_NNNN.vdb holds the fluid grids and the particle point grid; particles_NNNN.vdb a dry scene's points
+      std::snprintf(name, sizeof name, sim.has_free_surface() ? "/frames/fluid_%04ld.vdb" : "/frames/particles_%04ld.vdb", frames);
+      write_vdb(sim, out + name, sc.name, sc.effects.fluid ? sc.domain.dx : 0.01);
     }
     ++frames;
   };

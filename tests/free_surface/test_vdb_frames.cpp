@@ -87,3 +87,65 @@ TEST(VdbFrames, MismatchedGridIsRefusedAndLeavesNothing) {
   EXPECT_THROW(io::write_vdb_frame(path, f), io::VdbError);
   EXPECT_FALSE(std::filesystem::exists(path));
 }
+
+// Particles as an OpenVDB PointDataGrid: every point comes back with its radius, velocity and type
+// (float precision), beside the voxel grids of the same file, and a points-only frame works too.
+TEST(VdbFrames, ParticlePointGridRoundTrip) {
+  io::VdbFrame f;
+  f.voxel_size = 0.02;
+  f.voxels = {{0, 0, 0}, {1, 0, 0}};
+  f.add_scalar("fill", {1.0f, 0.5f});
+  const int n = 500;
+  for (int k = 0; k < n; ++k) {
+    const float x = 0.013f * k, y = 0.4f * std::sin(0.7f * k) * std::sin(0.7f * k), z = 0.001f * (k % 37);
+    f.points.position.push_back({x, y, z});
+    f.points.radius.push_back(k % 3 ? 0.006f : 0.01f);
+    f.points.velocity.push_back({1.0f + 0.01f * k, -0.5f, 0.25f * (k % 5)});
+    f.points.type.push_back(k % 3 ? 1 : 0);
+  }
+  const auto dir = std::filesystem::temp_directory_path() / ("fs_vdb_pts_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const std::string path = (dir / "frame.vdb").string();
+  io::write_vdb_frame(path, f);
+  const auto info = io::vdb_grid_info(path);
+  ASSERT_EQ(info.size(), 2u);
+  EXPECT_EQ(info[1].name, "particles");
+  const io::VdbFrame r = io::read_vdb_frame(path);
+  ASSERT_EQ(r.voxels.size(), 2u);
+  ASSERT_EQ(r.points.size(), std::size_t(n));
+  // match each read point to the written one by its velocity's x (unique per point)
+  std::map<float, int> by_vx;
+  for (int k = 0; k < n; ++k) by_vx[f.points.velocity[k][0]] = k;
+  for (std::size_t q = 0; q < r.points.size(); ++q) {
+    const auto it = by_vx.find(r.points.velocity[q][0]);
+    ASSERT_NE(it, by_vx.end());
+    const int k = it->second;
+    for (int d = 0; d < 3; ++d) {
+      EXPECT_NEAR(r.points.position[q][d], f.points.position[k][d], 1e-6) << k;
+      EXPECT_EQ(r.points.velocity[q][d], f.points.velocity[k][d]);
+    }
+    EXPECT_EQ(r.points.radius[q], f.points.radius[k]);
+    EXPECT_EQ(r.points.type[q], f.points.type[k]);
+    by_vx.erase(it);
+  }
+  EXPECT_TRUE(by_vx.empty());
+  // points only
+  io::VdbFrame p;
+  p.voxel_size = 0.02;
+  p.points = f.points;
+  io::write_vdb_frame(path, p);
+  const io::VdbFrame rp = io::read_vdb_frame(path);
+  EXPECT_TRUE(rp.voxels.empty());
+  EXPECT_EQ(rp.points.size(), std::size_t(n));
+  if (std::filesystem::exists("/usr/bin/vdb_print")) {
+    const std::string cmd = "/usr/bin/vdb_print -l " + path + " > " + (dir / "print.txt").string() + " 2>&1";
+    EXPECT_EQ(std::system(cmd.c_str()), 0);
+  }
+  // mismatched attribute arrays are refused, nothing written
+  io::VdbFrame bad = p;
+  bad.points.radius.pop_back();
+  const std::string bad_path = (dir / "bad.vdb").string();
+  EXPECT_THROW(io::write_vdb_frame(bad_path, bad), io::VdbError);
+  EXPECT_FALSE(std::filesystem::exists(bad_path));
+  std::filesystem::remove_all(dir);
+}

@@ -96,6 +96,11 @@ TEST(SlopeImpact, OutputsReopen) {
   // first frame: the liquid box, 10 x 6 x 6 cells, all active; fines and solid fraction grids present
   const auto f = io::read_vdb_frame((d / "frames/fluid_0000.vdb").string());
   EXPECT_EQ(f.voxels.size(), 360u);
+  // the particles as a point grid in the same frame, at their HDF5 frame positions
+  ASSERT_EQ(f.points.size(), 300u);
+  double sx_vdb = 0, sx_h5 = 0;
+  for (std::size_t k = 0; k < 300; ++k) sx_vdb += f.points.position[k][0], sx_h5 += px[k];
+  EXPECT_NEAR(sx_vdb, sx_h5, 1e-4);
   bool fines = false, solid = false;
   for (const auto& g : io::vdb_grid_info((d / "frames/fluid_0000.vdb").string())) {
     fines |= g.name == "fines";

@@ -1,7 +1,9 @@
 // The seed study's trends (issue 7; seed sec. 3.3-3.4), on cases 2 (v_fines 16%) and 6 (49%) of
 // the default scene: the mixture with more fines is more mobile (higher front velocity at the
 // gauge), loads the barrier harder, and the fluid's share of the peak force grows. Not in CTest:
-// two full coupled cases. Output in $SLOPE_TRENDS_OUT (default /tmp/debris_slope_trends).
+// two full coupled cases. Output in $SLOPE_TRENDS_OUT (default /tmp/debris_slope_trends);
+// $SLOPE_TRENDS_ARGS adds options (e.g. "--grain-scale 2", the coarse cases of the main job);
+// SLOPE_TRENDS_REUSE=1 checks the summaries already in the output directory without running.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
@@ -34,10 +36,14 @@ double summary(const std::string& dir, const std::string& key) {
 
 TEST(SlopeTrends, MoreFinesMoreMobileHarderImpactLargerFluidShare) {
   const std::string out = out_dir();
-  const std::string cmd = std::string(SLOPE_IMPACT_EXE) + " --sweep --cases 2,6 --force --out " + out;
-  const int st = std::system(cmd.c_str());
-  ASSERT_TRUE(WIFEXITED(st) && WEXITSTATUS(st) == 0) << cmd;
+  const char* args = std::getenv("SLOPE_TRENDS_ARGS");
   const std::string c2 = out + "/case_2", c6 = out + "/case_6";
+  if (!std::getenv("SLOPE_TRENDS_REUSE")) {
+    const std::string cmd = std::string(SLOPE_IMPACT_EXE) + " --sweep --cases 2,6 --no-frames --force --out " + out + " " +
+                            (args ? args : "");
+    const int st = std::system(cmd.c_str());
+    ASSERT_TRUE(WIFEXITED(st) && WEXITSTATUS(st) == 0) << cmd;
+  }
   const double v2 = summary(c2, "v_front_m_s"), v6 = summary(c6, "v_front_m_s");
   const double f2 = summary(c2, "F_total_max_N"), f6 = summary(c6, "F_total_max_N");
   const double s2 = summary(c2, "fluid_share_at_B"), s6 = summary(c6, "fluid_share_at_B");
