@@ -2,6 +2,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
+#include <sstream>
 
 #include "coupling/scene.hpp"
 
@@ -18,4 +20,36 @@ TEST(SceneLoad, DemoSceneValues) {
   EXPECT_NEAR(g[2], -9.81 * std::cos(10.0 * M_PI / 180.0), 1e-12);
   EXPECT_FALSE(s.effects.free_surface);
   EXPECT_EQ(s.effects.fines, "off");
+}
+
+// The seed study's scene: Table 2 packing with the shipped packing cache, grain scale 1 (the
+// paper's grains) unless asked; a grain scale outside [1, 4] names the key and the range.
+TEST(SceneLoad, SlopeImpactScenePackingKeys) {
+  const std::string path = std::string(DEBRIS_SOURCE_DIR) + "/data/scenes/slope_impact.toml";
+  const auto s = scene::load_scene(path);
+  EXPECT_EQ(s.particles.packing, "table2");
+  EXPECT_EQ(s.particles.table2_case, 6);
+  EXPECT_DOUBLE_EQ(s.particles.grain_scale, 1.0);
+  EXPECT_NE(s.particles.packing_cache.find("data/packings"), std::string::npos) << s.particles.packing_cache;
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string t = text.str();
+  const std::string key = "case = 6";
+  const auto p = t.find(key);
+  ASSERT_NE(p, std::string::npos);
+  t.insert(p + key.size(), "\ngrain_scale = 0.5\npacking_cache = \"\"");
+  try {
+    scene::parse_scene(scene::SceneReader::from_string(t, "bad.toml"));
+    FAIL() << "grain_scale = 0.5 accepted";
+  } catch (const scene::SceneError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("bad.toml"), std::string::npos) << m;
+    EXPECT_NE(m.find("grain_scale"), std::string::npos) << m;
+    EXPECT_NE(m.find("0.5"), std::string::npos) << m;
+  }
+  t.replace(t.find("grain_scale = 0.5"), 17, "grain_scale = 2.0");
+  const auto g = scene::parse_scene(scene::SceneReader::from_string(t, "ok.toml"));
+  EXPECT_DOUBLE_EQ(g.particles.grain_scale, 2.0);
+  EXPECT_TRUE(g.particles.packing_cache.empty());
 }
