@@ -32,6 +32,18 @@ double breakable_density(const dem::System& d) {
   return 0.0;
 }
 
+// The bulk's granular front: the 90th percentile of the particle x (count based), so that the few
+// spheres running ahead of the mixture do not set the front velocity of Eq. 5-6 (docs/slope_impact.md).
+template <class Particles>
+double bulk_front(const Particles& P) {
+  if (P.size() == 0) return 0.0;
+  std::vector<double> x(P.size());  // once per record, not per step
+  for (std::size_t i = 0; i < P.size(); ++i) x[i] = P.x[i].x;
+  const std::size_t k = std::min(P.size() - 1, std::size_t(0.9 * double(P.size())));
+  std::nth_element(x.begin(), x.begin() + std::ptrdiff_t(k), x.end());
+  return x[k];
+}
+
 // Face walls keep fixed ids 0..5 so records name them; obstacles follow.
 const char* kFaceNames[6] = {"x_min", "x_max", "y_min", "y_max", "bed", "lid"};
 
@@ -278,6 +290,7 @@ Record Simulation::record() const {
       throw WatchdogError(o.str());
     }
     r.front_x = fx;
+    r.front_x_bulk = bulk_front(P);
     const std::string ov = overlap_message(deepest_overlap(*dem_), scene_.watchdog.max_overlap, steps_done(), r.time);
     if (!ov.empty()) throw WatchdogError(ov);
   }

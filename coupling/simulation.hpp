@@ -45,6 +45,8 @@ struct Record {
   double particles = 0, broken = 0;
   double broken_volume = 0, solid_volume = 0;  // m^3
   double front_x = 0;                    // m, largest particle x (the granular front)
+  double front_x_bulk = 0;               // m, 90th percentile of particle x (the bulk's front: not
+                                         // set by the few spheres that run ahead)
   double front_x_liquid = 0;             // m, free surface: farthest cell centre with fill >= 1/2
   // Fines (coupled free surface with effects.fines): volume in the fluid, mean/max v over the cells
   // holding fines, and their count

@@ -113,7 +113,7 @@ class FluidSolver {
     bounce_back_.apply(f_);
     if (coverage_) {  // partially saturated cells: plain kernel where no solid is, PSM where it is
       stream_collide(geometry_.grid(), f_, g_, coverage_->uncovered, col, relax, force, scratch_, params_.streaming_stores);
-      psm::stream_collide_psm(geometry_.grid(), f_, g_, *coverage_, col, relax, force);
+      psm::stream_collide_psm(geometry_.grid(), f_, g_, *coverage_, col, relax, force, params_.streaming_stores);
     } else {
       stream_collide(geometry_.grid(), f_, g_, spans_, col, relax, force, scratch_, params_.streaming_stores);
     }

@@ -94,7 +94,19 @@ struct Vec {
   [[gnu::always_inline]] Vec& operator+=(Vec b) { v += b.v; return *this; }
   [[gnu::always_inline]] Vec& operator-=(Vec b) { v -= b.v; return *this; }
   [[gnu::always_inline]] Vec& operator*=(Vec b) { v *= b.v; return *this; }
+  // lane by lane: a where c > 0, else 0
+  [[gnu::always_inline]] friend Vec if_positive(Vec c, Vec a) {
+    Vec r;
+    r.v = c.v > native{} ? a.v : native{};
+    return r;
+  }
 };
+
+// The scalar form of Vec's if_positive (kernels written once for a cell and a register of cells).
+template <class T, class = std::enable_if_t<std::is_floating_point_v<T>>>
+[[gnu::always_inline]] inline T if_positive(T c, T a) {
+  return c > T(0) ? a : T(0);
+}
 
 inline bool aligned(const void* p, std::size_t to = bytes) { return reinterpret_cast<std::uintptr_t>(p) % to == 0; }
 

@@ -130,21 +130,28 @@ void stream_collide_spans(const Grid& g, const Populations<T>& src, Populations<
   }
 }
 
-template <class T, class Collision, class Force>
-void stream_collide_simd(const Grid& g, const Populations<T>& src, Populations<T>& dst, const std::vector<Span>& spans,
-                         const Collision& col, T omega, const Force& force, bool streaming_stores) {
-  // Streaming stores need all 19 outputs aligned alike. Full-register stores where the rows' first
-  // cells (x = 1) are register-aligned, else half-register ones (no scalar head on every row).
+// How a kernel over these buffers stores its registers: streaming stores need all 19 outputs
+// aligned alike; full-register ones where the rows' first cells (x = 1) are register-aligned,
+// else half-register ones (no scalar head on every row), else plain vector stores.
+template <class T>
+Store register_store_mode(const Grid& g, const Populations<T>& dst, bool streaming_stores) {
   std::size_t common = simd::bytes;
   for (int i = 1; i < d3q19::Q; ++i)
     while ((reinterpret_cast<std::uintptr_t>(dst[i]) - reinterpret_cast<std::uintptr_t>(dst[0])) % common != 0) common /= 2;
   const T* row = dst[0] + g.index(1, 1, 1);
-  if (streaming_stores && common == simd::bytes && simd::aligned(row))
-    stream_collide_spans<Store::stream>(g, src, dst, spans, col, omega, force);
-  else if (streaming_stores && common >= simd::bytes / 2 && simd::Vec<T>::has_stream_halves)
-    stream_collide_spans<Store::stream_halves>(g, src, dst, spans, col, omega, force);
-  else
-    stream_collide_spans<Store::vector>(g, src, dst, spans, col, omega, force);
+  if (streaming_stores && common == simd::bytes && simd::aligned(row)) return Store::stream;
+  if (streaming_stores && common >= simd::bytes / 2 && simd::Vec<T>::has_stream_halves) return Store::stream_halves;
+  return Store::vector;
+}
+
+template <class T, class Collision, class Force>
+void stream_collide_simd(const Grid& g, const Populations<T>& src, Populations<T>& dst, const std::vector<Span>& spans,
+                         const Collision& col, T omega, const Force& force, bool streaming_stores) {
+  switch (register_store_mode(g, dst, streaming_stores)) {
+    case Store::stream: stream_collide_spans<Store::stream>(g, src, dst, spans, col, omega, force); break;
+    case Store::stream_halves: stream_collide_spans<Store::stream_halves>(g, src, dst, spans, col, omega, force); break;
+    default: stream_collide_spans<Store::vector>(g, src, dst, spans, col, omega, force);
+  }
 }
 
 }  // namespace lbm

@@ -21,7 +21,8 @@ namespace accuracy {
 const std::vector<StudyEntry>& all_studies() {
   static const std::vector<StudyEntry> s = {{"dam_break", study_dam_break}, {"bingham", study_bingham},
                                             {"drag", study_drag},           {"dem_stiffness", study_dem_stiffness},
-                                            {"mach", study_mach},           {"subcycling", study_subcycling}};
+                                            {"mach", study_mach},           {"subcycling", study_subcycling},
+                                            {"slope", study_slope}};
   return s;
 }
 

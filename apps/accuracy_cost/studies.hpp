@@ -15,6 +15,7 @@ StudyResult study_bingham(Mode mode);       // Bingham Poiseuille against the an
 StudyResult study_drag(Mode mode);          // Zick & Homsy drag against the sphere diameter in cells
 StudyResult study_dem_stiffness(Mode mode); // granular collapse against Young's modulus scale
 StudyResult study_subcycling(Mode mode);    // DEM sub-steps per fluid step on a sphere settling onto the bed
+StudyResult study_slope(Mode mode);         // the slope impact (case 6) against the lattice spacing
 
 struct StudyEntry {
   std::string name;

@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <memory>
+#include <type_traits>
 #include <vector>
 
 #include "apps/bench_lbm/load_average.hpp"
@@ -44,13 +45,23 @@ Box make_box(int N, int span, double height_over_a) {
 
 using Les = SmagorinskyOmega<double>;
 using FsSolver = FreeSurfaceSolver<double, Les>;
+using FsConstant = FreeSurfaceSolver<double, ConstantOmega<double>>;
 
-std::unique_ptr<FsSolver> make_dam_break(const Box& b) {
+// The dam break with the Smagorinsky LES (the scenes' choice), or with the constant tau of the
+// plain core's reference run (tau = max(tau_water, 0.51)): the like-for-like cost comparison.
+template <class Solver = FsSolver>
+std::unique_ptr<Solver> make_dam_break(const Box& b) {
   FreeSurfaceParams p;
-  p.tau = b.tau;
   p.gravity = {0.0, 0.0, -b.g};
-  auto s = std::make_unique<FsSolver>(Geometry(Grid(b.nx, b.ny, b.nz), {false, true, false}, {0, 1, 2, 2, 2, 3}), p,
-                                      make_smagorinsky<double>(b.tau, 0.17));
+  std::unique_ptr<Solver> s;
+  const Geometry geo(Grid(b.nx, b.ny, b.nz), {false, true, false}, {0, 1, 2, 2, 2, 3});
+  if constexpr (std::is_same_v<Solver, FsSolver>) {
+    p.tau = b.tau;
+    s = std::make_unique<Solver>(geo, p, make_smagorinsky<double>(b.tau, 0.17));
+  } else {
+    p.tau = std::max(b.tau, 0.51);
+    s = std::make_unique<Solver>(geo, p, ConstantOmega<double>{1.0 / p.tau});
+  }
   const int N = b.N;
   const double g = b.g;
   s->initialize([&](int x, int, int z, double& f, double& rho, std::array<double, 3>& u) {
@@ -61,7 +72,8 @@ std::unique_ptr<FsSolver> make_dam_break(const Box& b) {
   return s;
 }
 
-double time_steps(FsSolver& s, int steps, double& active) {
+template <class Solver>
+double time_steps(Solver& s, int steps, double& active) {
   const auto t0 = clk::now();
   double act = 0;
   for (int k = 0; k < steps; ++k) {
@@ -127,12 +139,21 @@ int main(int argc, char** argv) {
   const double tb = median(r_base), tt = median(r_tall);
   struct { double active, cells; } fb{ab, double(base.nx) * base.ny * base.nz};
   const double tp = time_plain(base, steps, repeats, false), tl = time_plain(base, steps, repeats, true);
+  // the free surface with the plain reference's constant tau, from the same warm start
+  auto sc = make_dam_break<FsConstant>(base);
+  for (int k = 0; k < warm; ++k) sc->step();
+  std::vector<double> r_const;
+  double ac = 0;
+  for (int rep = 0; rep < repeats; ++rep) r_const.push_back(time_steps(*sc, steps, ac));
+  const double tc = median(r_const);
   std::printf("free surface (dam break):  %.3f ms/step, %.0f liquid+interface cells: %.1f MLUPS over active cells, %.1f MLUPS over all cells\n",
               tb * 1e3, fb.active, fb.active / tb / 1e6, fb.cells / tb / 1e6);
   std::printf("plain fluid core, same box (all cells fluid), constant tau: %.3f ms/step: %.1f MLUPS\n", tp * 1e3, fb.cells / tp / 1e6);
   std::printf("plain fluid core, same box, same Smagorinsky LES:     %.3f ms/step: %.1f MLUPS\n", tl * 1e3, fb.cells / tl / 1e6);
   std::printf("free surface per active cell vs plain core per cell: %.2f x the cost (constant tau), %.2f x (same LES)\n",
               (tb / fb.active) / (tp / fb.cells), (tb / fb.active) / (tl / fb.cells));
+  std::printf("free surface with the same constant tau: %.3f ms/step, %.0f active cells: %.2f x the plain core per cell\n",
+              tc * 1e3, ac, (tc / ac) / (tp / fb.cells));
   std::printf("doubled gas volume: %.3f ms/step (%.0f active cells) vs %.3f ms/step (%.0f): median chunk ratio %.3f (limit 1.15)\n",
               tt * 1e3, at, tb * 1e3, ab, median(ratio));
   std::printf("  chunk ratios:");

@@ -106,6 +106,7 @@ CaseSeries run_case(const scene::Scene& sc, const std::string& out, const RunOpt
       {"front", "m", "mixture front: the farther of the liquid and the granular front"},
       {"front_liquid", "m", "farthest cell centre with fill >= 1/2"},
       {"front_granular", "m", "largest particle x"},
+      {"front_bulk", "m", "front of the bulk: 90th percentile of particle x (the liquid front without particles)"},
       {"depth_gauge", "m", "mixture flow depth at the gauge"},
       {"depth_liquid_gauge", "m", "liquid depth at the gauge"},
       {"depth_granular_gauge", "m", "granular depth at the gauge (90th percentile of sphere tops)"},
@@ -140,7 +141,8 @@ CaseSeries run_case(const scene::Scene& sc, const std::string& out, const RunOpt
     const double x = sc.channel.enabled ? cs.gauge_x : 0.0;
     const auto d = sim.flow_depth(x);
     const double front = std::max(r.front_x_liquid, r.front_x);
-    const std::vector<double> row = {r.time, ff, fs, ff + fs, front, r.front_x_liquid, r.front_x, d.mixture(), d.liquid,
+    const double front_bulk = n0 > 0 ? r.front_x_bulk : r.front_x_liquid;
+    const std::vector<double> row = {r.time, ff, fs, ff + fs, front, r.front_x_liquid, r.front_x, front_bulk, d.mixture(), d.liquid,
                                      d.granular, r.particles, n0 - r.particles, r.broken_volume, r.solid_volume,
                                      r.fines_volume, r.fines_mean_v, r.mass_error, r.kinetic_energy,
                                      r.kinetic_energy_solid, progress.elapsed()};
@@ -148,6 +150,7 @@ CaseSeries run_case(const scene::Scene& sc, const std::string& out, const RunOpt
     auto push = [](std::vector<double>& v, double a) { v.push_back(a); };
     push(cs.t, r.time); push(cs.f_fluid, ff); push(cs.f_solid, fs); push(cs.f_total, ff + fs);
     push(cs.front, front); push(cs.front_liquid, r.front_x_liquid); push(cs.front_granular, r.front_x);
+    push(cs.front_bulk, front_bulk);
     push(cs.depth, d.mixture()); push(cs.depth_liquid, d.liquid); push(cs.depth_granular, d.granular);
     push(cs.particles, r.particles); push(cs.broken, n0 - r.particles); push(cs.broken_volume, r.broken_volume);
     push(cs.solid_volume, r.solid_volume); push(cs.fines_volume, r.fines_volume); push(cs.fines_mean_v, r.fines_mean_v);

@@ -14,6 +14,7 @@ namespace slope {
 struct CaseSeries {
   std::vector<double> t, f_fluid, f_solid, f_total;             // s, N (x: normal to the barrier)
   std::vector<double> front, front_liquid, front_granular;      // m
+  std::vector<double> front_bulk;   // m, 90th percentile of particle x (liquid front without particles)
   std::vector<double> depth, depth_liquid, depth_granular;      // m, at the gauge
   std::vector<double> particles, broken, broken_volume, solid_volume, fines_volume, fines_mean_v, mass_error;
   double gauge_x = 0, barrier_x = 0, width = 0, slope_rad = 0, gravity = 0;

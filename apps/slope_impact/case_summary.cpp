@@ -38,6 +38,13 @@ std::vector<std::pair<std::string, double>> fields(const CaseSummary& c) {
           {"P_max_Pa", c.p_max},
           {"alpha", c.alpha},
           {"alpha_cui_5.3Fr^-1.5", c.alpha_cui},
+          {"t_arrival_gauge_bulk_s", c.t_arrival_gauge_bulk.value_or(nan)},
+          {"v_bulk_m_s", c.v_bulk.value_or(nan)},
+          {"h_gauge_bulk_m", c.h_gauge_bulk},
+          {"Fr_bulk", c.froude_bulk},
+          {"P_max_bulk_Pa", c.p_max_bulk},
+          {"alpha_bulk", c.alpha_bulk},
+          {"alpha_cui_bulk", c.alpha_cui_bulk},
           {"front_max_m", c.front_max},
           {"dx_m", c.dx},
           {"young_scale", c.young_scale},
@@ -131,6 +138,18 @@ CaseSummary summarize(const CaseSeries& s, int case_id, double v_table2, double 
     c.alpha = ic.alpha;
     c.froude = ic.froude;
     c.alpha_cui = ic.alpha_cui;
+  }
+  // the bulk's front (docs/slope_impact.md: v and h of Eq. 5-6 from the body of the mixture)
+  c.t_arrival_gauge_bulk = analysis::first_crossing(s.t, s.front_bulk, s.gauge_x);
+  c.v_bulk = analysis::front_velocity(s.t, s.front_bulk, s.gauge_x, 0.05);
+  if (c.t_arrival_gauge_bulk) c.h_gauge_bulk = analysis::depth_at_arrival(s.t, s.depth, *c.t_arrival_gauge_bulk, 0.1);
+  if (c.v_bulk && *c.v_bulk > 0.0 && c.h_gauge_bulk > 0.0) {
+    const auto ic = analysis::impact_coefficient(c.f_total_max, s.width, c.h_gauge_bulk, s.bulk_density, *c.v_bulk,
+                                                 s.gravity, s.slope_rad);
+    c.p_max_bulk = ic.p_max;
+    c.alpha_bulk = ic.alpha;
+    c.froude_bulk = ic.froude;
+    c.alpha_cui_bulk = ic.alpha_cui;
   }
   c.front_max = max_of(s.front);
   c.particles_initial = s.particles.front();

@@ -24,6 +24,9 @@ struct CaseSummary {
   double h_gauge = 0;                                     // m, at arrival
   double bulk_density = 0;                                // kg/m^3
   double p_max = 0, alpha = 0, froude = 0, alpha_cui = 0;
+  // The same from the bulk's front (90th percentile of particle x) instead of the first arrivals
+  std::optional<double> t_arrival_gauge_bulk, v_bulk;     // s, m/s
+  double h_gauge_bulk = 0, p_max_bulk = 0, alpha_bulk = 0, froude_bulk = 0, alpha_cui_bulk = 0;
   double front_max = 0;                                   // m (runout; the barrier stops it)
   double broken_final = 0, particles_initial = 0;
   double fines_volume_final = 0, fines_mean_v_final = 0;  // m^3, - (in the cells holding fines)

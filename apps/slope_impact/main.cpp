@@ -141,9 +141,10 @@ int main(int argc, char** argv) {
       io::write_text_atomically(dir + "/scene_used.txt", "scene " + sc.file + ", " + label + "\n");
       summaries.push_back(sum);
       std::fprintf(stderr, "slope_impact: %s: F_total max %.4g N (solid %.4g, fluid %.4g), v = %.3g m/s, h = %.3g m, Fr = %.3g, "
-                   "alpha = %.3g (Cui %.3g), %.0f broken; %.0f s\n", label.c_str(), sum.f_total_max, sum.f_solid_max,
-                   sum.f_fluid_max, sum.v_front.value_or(0.0), sum.h_gauge, sum.froude, sum.alpha, sum.alpha_cui,
-                   sum.broken_final, sum.wall_time);
+                   "alpha = %.3g (Cui %.3g); bulk: v = %.3g m/s, Fr = %.3g, alpha = %.3g (Cui %.3g); %.0f broken; %.0f s\n",
+                   label.c_str(), sum.f_total_max, sum.f_solid_max, sum.f_fluid_max, sum.v_front.value_or(0.0), sum.h_gauge,
+                   sum.froude, sum.alpha, sum.alpha_cui, sum.v_bulk.value_or(0.0), sum.froude_bulk, sum.alpha_bulk,
+                   sum.alpha_cui_bulk, sum.broken_final, sum.wall_time);
       if (!no_plots && run_plots(dir, false) != 0) std::fprintf(stderr, "slope_impact: plotting failed (outputs are complete)\n");
     } catch (const coupling::WatchdogError& e) {
       std::fprintf(stderr, "slope_impact: %s stopped: %s\n", label.c_str(), e.what());

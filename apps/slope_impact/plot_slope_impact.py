@@ -28,7 +28,7 @@ def read(path, names):
 
 def case_plots(d):
     s = json.load(open(os.path.join(d, "summary.json")))
-    raw = read(os.path.join(d, "series.h5"), ["time", "force_total", "force_solid", "force_fluid", "front", "depth_gauge",
+    raw = read(os.path.join(d, "series.h5"), ["time", "force_total", "force_solid", "force_fluid", "front", "front_bulk", "depth_gauge",
                                               "depth_liquid_gauge", "depth_granular_gauge", "broken", "particles"])
     sm = read(os.path.join(d, "forces_smoothed.h5"), ["time", "force_total", "force_solid", "force_fluid"])
     t = sm["time"]
@@ -51,8 +51,11 @@ def case_plots(d):
     plt.close(fig)
 
     fig, axs = plt.subplots(3, 1, figsize=(7, 7), sharex=True)
-    axs[0].plot(raw["time"], raw["front"], "k-")
+    axs[0].plot(raw["time"], raw["front"], "k-", label="first arrivals")
+    if "front_bulk" in raw:
+        axs[0].plot(raw["time"], raw["front_bulk"], "-", color="tab:brown", label="bulk (90% of particles behind)")
     axs[0].set_ylabel("front x [m]")
+    axs[0].legend(loc="lower right", fontsize=8)
     axs[1].plot(raw["time"], raw["depth_gauge"], "k-", label="mixture")
     axs[1].plot(raw["time"], raw["depth_liquid_gauge"], "--", color="tab:blue", label="liquid")
     axs[1].plot(raw["time"], raw["depth_granular_gauge"], ":", color="tab:brown", label="granular")

@@ -132,11 +132,17 @@ void FinesModel::transport(Fluid& fluid) {
     const double w = hooks::link_weight(fluid, cell, n);
     return w == 0.0 ? 0.0 : w * (fluid.population(i, cell) - fluid.population(opp[i], n));
   };
-  // Work list: the cells holding fines (holders_) and their fluid neighbours, each once. Only these
-  // can change this step; the rest of the domain costs nothing.
+  // Work list: the cells holding fines (holders_) and their fluid neighbours, each once, in memory
+  // order: marked first, then collected by a scan of the marks over the marked range (a byte per
+  // cell, against 36 population reads per listed cell), so that both passes below walk the
+  // population arrays forwards like the fluid kernel. Only these cells can change this step; the
+  // rest of the domain costs nothing.
   touched_.clear();
+  std::size_t lo = mark_.size(), hi = 0;
   auto touch = [&](std::size_t cell) {
-    if (!mark_[cell]) { mark_[cell] = 1; touched_.push_back(cell); }
+    mark_[cell] = 1;
+    lo = std::min(lo, cell);
+    hi = std::max(hi, cell);
   };
   for (const std::size_t cell : holders_) {
     touch(cell);
@@ -145,6 +151,8 @@ void FinesModel::transport(Fluid& fluid) {
       if (n >= 0) touch(std::size_t(n));
     }
   }
+  for (std::size_t cell = lo; cell <= hi && cell < mark_.size(); ++cell)
+    if (mark_[cell]) touched_.push_back(cell);
   const std::size_t nt = touched_.size();
   constexpr int L = Q - 1;  // links per cell
   if (link_nb_.size() < nt * L) {
@@ -219,15 +227,14 @@ void FinesModel::transport(Fluid& fluid) {
       push(fluid, cell, 0.0);
       ++stranded_moves_;
     }
-  // next step's holders in memory order (the work list then walks the grid forwards); marks and
-  // limiter reset
+  // next step's holders (their order does not matter: the work list is collected by a scan);
+  // marks and limiter reset
   holders_.clear();
   for (const std::size_t cell : touched_) {
     mark_[cell] = 0;
     scale_[cell] = 0.0;
     if (vf_[cell] != 0.0) holders_.push_back(cell);
   }
-  std::sort(holders_.begin(), holders_.end());
 }
 
 }  // namespace coupling::fines

@@ -203,7 +203,7 @@ void PsmCoupler::build(const dem::Particles& p) {
     for (int a = 0; a < 3; ++a) cov_.EU[a][s] = eu[a];
     for (int a = 0; a < 6; ++a) cov_.EUU[a][s] = euu[a];
     cov_.q[s] = 0.0;
-    for (int a = 0; a < 3; ++a) cov_.m[a][s] = cov_.fb[a][s] = 0.0;
+    for (int a = 0; a < 3; ++a) cov_.m[a][s] = 0.0;
     vol += cov_.E[s];
   }
   stats_.covered_cells = slots;

@@ -20,8 +20,8 @@
 // SubCellSpheresInWaterStayStable: lattice speed 106 after 10 steps without it).
 //
 // Force on particle s (kinematic formulation, DESIGN 5.6): in lattice units
-//   F_s = sum_cells rho_f(cell) [B_s rho (u - u_s) - eps_s F] = sum_cells rho_f eps_s (m - q u_s - fb)
-// (q, m, fb from the PSM kernel; the -eps_s F term is the buoyancy, see lbm/psm/psm_kernel.hpp; rho_f = rho_f/rho_ref of the cell, 1 without per-cell density), then
+//   F_s = sum_cells rho_f(cell) [B_s rho (u - u_s) - eps_s F] = sum_cells rho_f eps_s (m - q u_s)
+// (q, m = (B/E) rho u - F from the PSM kernel; the -eps_s F term is the buoyancy, see lbm/psm/psm_kernel.hpp; rho_f = rho_f/rho_ref of the cell, 1 without per-cell density), then
 // SI through lbm::UnitConverter::force_to_si; torque T_s = sum_cells (x - x_p) x F_s,cell.
 // Several particles in a cell: fractions summed, and scaled by 1/E when E = sum eps_s > 1
 // (Owen et al. 2011). Particles only cover fluid cells (wall cells are never partially saturated).
@@ -121,7 +121,6 @@ void PsmCoupler::forces(const dem::Particles& p, DensityFn&& rho_f, std::vector<
   if (pstart_.size() != np + 1) return;  // not built for this particle set
   const double* q = cov_.q.data();
   const double* m[3] = {cov_.m[0].data(), cov_.m[1].data(), cov_.m[2].data()};
-  const double* fb[3] = {cov_.fb[0].data(), cov_.fb[1].data(), cov_.fb[2].data()};
   const double fscale = units_.force_to_si(1.0);
 #pragma omp parallel for schedule(dynamic, 4) if (contrib_.size() > 20000)
   for (std::size_t i = 0; i < np; ++i) {
@@ -130,8 +129,8 @@ void PsmCoupler::forces(const dem::Particles& p, DensityFn&& rho_f, std::vector<
       const Contribution& c = contrib_[k];
       const std::size_t sl = std::size_t(c.slot);
       const double w = c.eps * rho_f(c.cell) * fscale;
-      const dem::Vec3 f{w * (m[0][sl] - q[sl] * c.us[0] - fb[0][sl]), w * (m[1][sl] - q[sl] * c.us[1] - fb[1][sl]),
-                        w * (m[2][sl] - q[sl] * c.us[2] - fb[2][sl])};
+      const dem::Vec3 f{w * (m[0][sl] - q[sl] * c.us[0]), w * (m[1][sl] - q[sl] * c.us[1]),
+                        w * (m[2][sl] - q[sl] * c.us[2])};
       F += f;
       Tq += dem::cross(dem::Vec3{c.r[0], c.r[1], c.r[2]}, f);
     }

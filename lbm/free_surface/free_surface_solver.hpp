@@ -570,10 +570,7 @@ void FreeSurfaceSolver<T, Relax>::kernel(const Col& col) {
           for (int i = 0; i < Q; ++i) out[i][cell] = post[i];
           const double phi = self_liquid ? 1.0 : std::clamp(fill[cell], 0.0, 1.0);
           cov->q[sl] = phi * double(beta * rho);
-          for (int a = 0; a < 3; ++a) {
-            cov->m[a][sl] = phi * double(beta * rho * u[a]);
-            cov->fb[a][sl] = phi * double(F[a]);
-          }
+          for (int a = 0; a < 3; ++a) cov->m[a][sl] = phi * double(beta * rho * u[a] - F[a]);
         } else {
           col_t.collide(s, seq, omega, u, F);
           for (int i = 0; i < Q; ++i) out[i][cell] = s[i];

@@ -23,19 +23,31 @@
 // weighted by (1 - B) like the fluid collision, gives (1 - B) F; so the cell's momentum changes by
 //   F + sum_s B_s rho (u_s - u)
 // in the collision: exactly F plus what the solid contributions give. The fluid gives contribution
-// s the momentum sum_cells B_s rho (u - u_s) = eps_s (m - q u_s), with the kernel's outputs
-// q = (B/E) rho, m = (B/E) rho u; the coupling adds -eps_s F (fb per slot). Fluid + particles then
+// s the momentum sum_cells B_s rho (u - u_s) - eps_s F = eps_s (m - q u_s), with the kernel's
+// outputs q = (B/E) rho, m = (B/E) rho u - F (the buoyancy term folded in). Fluid + particles then
 // receive sum_cells (1 - E) F from the body force, as if it acted on the real fluid only.
 // Mass: sum_i Omega^s_i = 0, sum_i S_i = 0.
+//
+// Two kernels: the generic one (any collision, relaxation and force policy, one cell at a time)
+// and, for the common Newtonian case (BGK/TRT, constant rate, no force or a uniform acceleration),
+// the same formulas on registers of cells (simd::Vec) with the plain SIMD kernel's row loads,
+// prefetch and streaming stores (lbm/stream_collide_simd.hpp). Traffic per covered cell: the 38
+// population rows of the plain core plus 10 solid moments in and 4 numbers out.
 #include <cstddef>
+#include <type_traits>
 
 #include <omp.h>
 
+#include "lbm/collision.hpp"
 #include "lbm/d3q19.hpp"
 #include "lbm/equilibrium.hpp"
+#include "lbm/forcing.hpp"
 #include "lbm/grid.hpp"
 #include "lbm/populations.hpp"
 #include "lbm/psm/solid_coverage.hpp"
+#include "lbm/relaxation.hpp"
+#include "lbm/simd.hpp"
+#include "lbm/stream_collide_simd.hpp"
 
 namespace lbm::psm {
 
@@ -47,54 +59,100 @@ struct CellSolid {
   T EUU[6];  // sum eps_s u_s u_s: xx, yy, zz, xy, xz, yz
 };
 
-// The PSM collision of one cell, callable from any kernel (the plain core's PSM pass, and the
-// free-surface kernel). `s` holds the pulled (pre-collision) shifted populations, `seq` the shifted
-// equilibrium at (rho, u), `F` the cell's body-force density, `omega` = 1/tau+ of this cell.
-// Writes the post-collision populations to `out` and returns beta = B/E (0 when E = 0).
-template <class T, class Col>
-inline T collide_cell(const T* s, const T* seq, T drho, T rho, const T* u, const T* F, T omega, const Col& col,
-                      const CellSolid<T>& sol, T* out, bool nt_weighting = false) {
+// beta = B/E with x = tau - 1/2: 1 for B = E, x / ((1 - E) + x) for Noble & Torczynski; 0 where E = 0.
+template <class U>
+[[gnu::always_inline]] inline U solid_beta(U E, U x, bool nt_weighting) {
+  using simd::if_positive;
+  return if_positive(E, nt_weighting ? x / ((U(1) - E) + x) : U(1));
+}
+
+// The PSM update of one cell (U = T) or a register of cells (U = simd::Vec<T>), in place on the
+// pulled shifted populations s, fused per pair (i, ibar = i + 9) so that no second set of 19
+// populations is live. With d_i the change the scene's fluid collision makes (BGK or TRT with Guo
+// forcing: the formulas of lbm/collision.hpp, forced = false for F = 0), B = beta E,
+// BU = beta EU, BUU = beta EUU:
+//   s_i <- s_i + (1 - B) d_i + B (s_ibar - s_i - seq_ibar) + sum_s B_s seq_i(u_s),
+//   sum_s B_s seq_i(u_s) = w_i [B drho + rho (3 c.BU + 4.5 c c : BUU - 1.5 tr BUU)].
+template <class Col, bool forced, class U>
+[[gnu::always_inline]] inline void psm_collide(U* s, U drho, U rho, const U* u, const U* F, U omega_p, U omega_m, U beta,
+                                               const U* EU, const U* EUU, U E) {
   using namespace d3q19;
-  T sf[Q];
-#pragma GCC unroll 19
-  for (int i = 0; i < Q; ++i) sf[i] = s[i];
-  col.collide(sf, seq, omega, u, F);  // fluid part: Omega^fluid + S
-  const T x = T(1) / omega - T(0.5);
-  const T B = nt_weighting ? sol.E * x / ((T(1) - sol.E) + x) : sol.E;  // see Weighting (solid_coverage.hpp)
-  const T beta = sol.E > T(0) ? B / sol.E : T(0);
-  const T bu[3] = {beta * sol.EU[0], beta * sol.EU[1], beta * sol.EU[2]};
-  const T buu[6] = {beta * sol.EUU[0], beta * sol.EUU[1], beta * sol.EUU[2],
-                    beta * sol.EUU[3], beta * sol.EUU[4], beta * sol.EUU[5]};
-  const T tr = T(1.5) * (buu[0] + buu[1] + buu[2]);
-  const T keep = T(1) - B;
-  // rest population: c = 0, opposite of itself
-  out[0] = s[0] + keep * (sf[0] - s[0]) + (B * (-seq[0]) + T(w[0]) * (B * drho - rho * tr));
+  constexpr bool trt = std::is_same_v<Col, TRT>;
+  const U usq = U(1.5) * (u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
+  const U uF = forced ? u[0] * F[0] + u[1] * F[1] + u[2] * F[2] : U(0);
+  const U kp = U(1) - U(0.5) * omega_p, km = U(1) - U(0.5) * omega_m;
+  const U B = beta * E, keep = U(1) - B;
+  const U bu[3] = {beta * EU[0], beta * EU[1], beta * EU[2]};
+  const U buu[6] = {beta * EUU[0], beta * EUU[1], beta * EUU[2], beta * EUU[3], beta * EUU[4], beta * EUU[5]};
+  const U tr = U(1.5) * (buu[0] + buu[1] + buu[2]);
+  {  // rest population: c = 0, opposite of itself
+    const U seq0 = U(w[0]) * (drho - rho * usq);
+    U d0 = -omega_p * (s[0] - seq0);
+    if constexpr (forced) d0 += kp * U(w[0]) * U(-3) * uF;
+    s[0] = s[0] + keep * d0 + (B * (-seq0) + U(w[0]) * (B * drho - rho * tr));
+  }
 #pragma GCC unroll 9
   for (int i = 1; i <= 9; ++i) {
     const int o = i + 9;
-    const T cx = T(c[i][0]), cy = T(c[i][1]), cz = T(c[i][2]);
-    const T cbu = cx * bu[0] + cy * bu[1] + cz * bu[2];
-    const T ccbuu = cx * cx * buu[0] + cy * cy * buu[1] + cz * cz * buu[2] +
-                    T(2) * (cx * cy * buu[3] + cx * cz * buu[4] + cy * cz * buu[5]);
-    const T even = T(w[i]) * (B * drho + rho * (T(4.5) * ccbuu - tr));
-    const T odd = T(w[i]) * rho * T(3) * cbu;
-    // sum_s B_s Omega^s_i in shifted form: B (s_ibar - s_i - seq_ibar) + sum_s B_s seq_i(u_s)
-    const T osi = B * (s[o] - s[i] - seq[o]) + (even + odd);
-    const T oso = B * (s[i] - s[o] - seq[i]) + (even - odd);
-    out[i] = s[i] + keep * (sf[i] - s[i]) + osi;
-    out[o] = s[o] + keep * (sf[o] - s[o]) + oso;
+    const U cx = U(c[i][0]), cy = U(c[i][1]), cz = U(c[i][2]);
+    const U si = s[i], so = s[o];
+    // fluid: equilibrium and collision (lbm/equilibrium.hpp, lbm/collision.hpp)
+    const U cu = cx * u[0] + cy * u[1] + cz * u[2];
+    const U eq_even = U(w[i]) * (drho + rho * (U(4.5) * cu * cu - usq)), eq_odd = U(w[i]) * rho * U(3) * cu;
+    const U seqi = eq_even + eq_odd, seqo = eq_even - eq_odd;
+    U di, dob;
+    if constexpr (trt) {
+      U dp = -omega_p * (U(0.5) * ((si + so) - (seqi + seqo))), dm = -omega_m * (U(0.5) * ((si - so) - (seqi - seqo)));
+      if constexpr (forced) {
+        const U cF = cx * F[0] + cy * F[1] + cz * F[2];
+        dp += kp * (U(w[i]) * (U(9) * cu * cF - U(3) * uF));
+        dm += km * (U(w[i]) * U(3) * cF);
+      }
+      di = dp + dm;
+      dob = dp - dm;
+    } else {
+      di = -omega_p * (si - seqi);
+      dob = -omega_p * (so - seqo);
+      if constexpr (forced) {
+        const U cF = cx * F[0] + cy * F[1] + cz * F[2];
+        di += kp * (U(w[i]) * (U(3) * (cF - uF) + U(9) * cu * cF));
+        dob += kp * (U(w[i]) * (U(3) * (-cF - uF) + U(9) * cu * cF));
+      }
+    }
+    // solid: sum_s B_s Omega^s in shifted form
+    const U cbu = cx * bu[0] + cy * bu[1] + cz * bu[2];
+    const U ccbuu = cx * cx * buu[0] + cy * cy * buu[1] + cz * cz * buu[2] +
+                    U(2) * (cx * cy * buu[3] + cx * cz * buu[4] + cy * cz * buu[5]);
+    const U even = U(w[i]) * (B * drho + rho * (U(4.5) * ccbuu - tr));
+    const U odd = U(w[i]) * rho * U(3) * cbu;
+    s[i] = si + keep * di + (B * (so - si - seqo) + (even + odd));
+    s[o] = so + keep * dob + (B * (si - so - seqi) + (even - odd));
   }
+}
+
+// The PSM collision of one cell, callable from any kernel (the generic PSM pass, and the
+// free-surface kernel). `s` holds the pulled (pre-collision) shifted populations, `F` the cell's
+// body-force density, `omega` = 1/tau+ of this cell; u is the Guo-shifted velocity. Writes the
+// post-collision populations to `out` and returns beta = B/E (0 when E = 0).
+template <class T, class Col>
+inline T collide_cell(const T* s, const T* /*seq*/, T drho, T rho, const T* u, const T* F, T omega, const Col& col,
+                      const CellSolid<T>& sol, T* out, bool nt_weighting = false) {
+  T omega_m = omega;
+  if constexpr (std::is_same_v<Col, TRT>) omega_m = col.omega_minus(omega);
+#pragma GCC unroll 19
+  for (int i = 0; i < d3q19::Q; ++i) out[i] = s[i];
+  const T beta = solid_beta(sol.E, T(1) / omega - T(0.5), nt_weighting);
+  psm_collide<Col, true>(out, drho, rho, u, F, omega, omega_m, beta, sol.EU, sol.EUU, sol.E);
   return beta;
 }
 
-// The pull stream-collide over the covered spans: same streaming, moments, force, relaxation and
-// collision policies as lbm::stream_collide, plus the solid term. Writes q, m per slot.
+// The generic pull stream-collide over the covered spans: same streaming, moments, force,
+// relaxation and collision policies as lbm::stream_collide, plus the solid term. Writes q, m per slot.
 template <class T, class Collision, class Relax, class Force>
-void stream_collide_psm(const Grid& g, const Populations<T>& src, Populations<T>& dst, SolidCoverage& cov,
-                        const Collision& col, const Relax& relax, const Force& force) {
+void stream_collide_psm_generic(const Grid& g, const Populations<T>& src, Populations<T>& dst, SolidCoverage& cov,
+                                const Collision& col, const Relax& relax, const Force& force) {
   using namespace d3q19;
   const std::size_t nspans = cov.covered.size();
-  if (nspans == 0) return;
   const CoveredSpan* spans = cov.covered.data();
   const double* E = cov.E.data();
   const double* EU[3] = {cov.EU[0].data(), cov.EU[1].data(), cov.EU[2].data()};
@@ -102,7 +160,6 @@ void stream_collide_psm(const Grid& g, const Populations<T>& src, Populations<T>
   for (int a = 0; a < 6; ++a) EUU[a] = cov.EUU[a].data();
   double* q = cov.q.data();
   double* m[3] = {cov.m[0].data(), cov.m[1].data(), cov.m[2].data()};
-  double* fb[3] = {cov.fb[0].data(), cov.fb[1].data(), cov.fb[2].data()};
   const bool nt_weighting = cov.weighting == Weighting::noble_torczynski;
 #pragma omp parallel if (cov.slots > 2048)
   {
@@ -130,25 +187,18 @@ void stream_collide_psm(const Grid& g, const Populations<T>& src, Populations<T>
         row_in[i] = in[i] + (std::ptrdiff_t(base) + pull[i]);
         row_out[i] = out[i] + base;
       }
-      const double* rE = E + slot0;
-      const double* rEU[3] = {EU[0] + slot0, EU[1] + slot0, EU[2] + slot0};
-      const double* rEUU[6];
-      for (int a = 0; a < 6; ++a) rEUU[a] = EUU[a] + slot0;
-      double* rq = q + slot0;
-      double* rm[3] = {m[0] + slot0, m[1] + slot0, m[2] + slot0};
-      double* rfb[3] = {fb[0] + slot0, fb[1] + slot0, fb[2] + slot0};
 #pragma GCC ivdep
       for (std::size_t k = 0; k < n; ++k) {
-        const std::size_t cell = base + k;
+        const std::size_t cell = base + k, sl = slot0 + k;
         T s[Q], seq[Q], j[3], u[3], F[3], drho, post[Q];
 #pragma GCC unroll 19
         for (int i = 0; i < Q; ++i) s[i] = row_in[i][k];
         moments(s, drho, j);
         const T rho = T(1) + drho;
         CellSolid<T> sol;
-        sol.E = T(rE[k]);
-        for (int a = 0; a < 3; ++a) sol.EU[a] = T(rEU[a][k]);
-        for (int a = 0; a < 6; ++a) sol.EUU[a] = T(rEUU[a][k]);
+        sol.E = T(E[sl]);
+        for (int a = 0; a < 3; ++a) sol.EU[a] = T(EU[a][sl]);
+        for (int a = 0; a < 6; ++a) sol.EUU[a] = T(EUU[a][sl]);
         force_t(cell, rho, F);
         const T inv_rho = T(1) / rho;
         u[0] = (j[0] + T(0.5) * F[0]) * inv_rho;
@@ -159,15 +209,133 @@ void stream_collide_psm(const Grid& g, const Populations<T>& src, Populations<T>
         const T beta = collide_cell(s, seq, drho, rho, u, F, omega, col_t, sol, post, nt);
 #pragma GCC unroll 19
         for (int i = 0; i < Q; ++i) row_out[i][k] = post[i];
-        rq[k] = double(beta * rho);
-        rm[0][k] = double(beta * rho * u[0]);
-        rm[1][k] = double(beta * rho * u[1]);
-        rm[2][k] = double(beta * rho * u[2]);
-        rfb[0][k] = double(F[0]);
-        rfb[1][k] = double(F[1]);
-        rfb[2][k] = double(F[2]);
+        q[sl] = double(beta * rho);
+        for (int a = 0; a < 3; ++a) m[a][sl] = double(beta * rho * u[a] - F[a]);
       }
     }
+  }
+}
+
+// Slot data (double) in and out of a cell or a register of cells of type U.
+template <class U>
+[[gnu::always_inline]] inline U load_slots(const double* p) {
+  if constexpr (std::is_floating_point_v<U>) {
+    return U(*p);
+  } else if constexpr (std::is_same_v<U, simd::Vec<double>>) {
+    return U::load(p);
+  } else {
+    U r;
+    for (int l = 0; l < U::width; ++l) r.v[l] = float(p[l]);
+    return r;
+  }
+}
+template <class U>
+[[gnu::always_inline]] inline void store_slots(double* p, U x) {
+  if constexpr (std::is_floating_point_v<U>) *p = double(x);
+  else if constexpr (std::is_same_v<U, simd::Vec<double>>) x.store(p);
+  else
+    for (int l = 0; l < U::width; ++l) p[l] = double(x.v[l]);
+}
+
+// Pull, PSM-update and store the cells k (one, or a register's width) of a covered span: rows as in
+// lbm::pull_update, the slot arrays of the span's first cell in `in10` (E, EU, EUU) and `out4` (q, m).
+template <Store mode, class T, class Collision, class Force>
+[[gnu::flatten]] inline void pull_update_psm(const T* const* rin, T* const* rout, const double* const* in10,
+                                             double* const* out4, std::size_t k, std::size_t cell,
+                                             const FixedRates<T, Collision>& r, T x, bool nt, const Force& force) {
+  using namespace d3q19;
+  using U = std::conditional_t<mode == Store::scalar, T, simd::Vec<T>>;
+  U s[Q], j[3], u[3], F[3], drho, sol[10];
+  for_q<Q>([&](auto i) __attribute__((always_inline)) {
+    if constexpr (mode == Store::scalar) s[i] = rin[i][k];
+    else s[i] = U::load(rin[i] + k);
+  });
+  for_q<10>([&](auto a) __attribute__((always_inline)) { sol[a] = load_slots<U>(in10[a] + k); });
+  moments(s, drho, j);
+  const U rho = U(1) + drho;
+  const U inv_rho = U(1) / rho;
+  if constexpr (Force::active) force(cell, rho, F);
+  else F[0] = F[1] = F[2] = U(0);
+  for (int a = 0; a < 3; ++a) u[a] = Force::active ? (j[a] + U(0.5) * F[a]) * inv_rho : j[a] * inv_rho;
+  const U beta = solid_beta(sol[0], U(x), nt);
+  psm_collide<Collision, Force::active>(s, drho, rho, u, F, U(r.omega), U(r.omega_m), beta, sol + 1, sol + 4, sol[0]);
+  for_q<Q>([&](auto i) __attribute__((always_inline)) {
+    if constexpr (mode == Store::scalar) rout[i][k] = s[i];
+    else if constexpr (mode == Store::vector) s[i].store(rout[i] + k);
+    else if constexpr (mode == Store::stream) s[i].stream(rout[i] + k);
+    else s[i].stream_halves(rout[i] + k);
+  });
+  const U q = beta * rho;
+  store_slots(out4[0] + k, q);
+  for (int a = 0; a < 3; ++a) store_slots(out4[1 + a] + k, q * u[a] - F[a]);
+}
+
+template <Store mode, class T, class Collision, class Force>
+void stream_collide_psm_spans(const Grid& g, const Populations<T>& src, Populations<T>& dst, SolidCoverage& cov,
+                              const Collision& col, T omega, const Force& force) {
+  using namespace d3q19;
+  constexpr std::size_t W = std::size_t(simd::Vec<T>::width);
+  constexpr bool streaming = mode == Store::stream || mode == Store::stream_halves;
+  constexpr std::size_t align = mode == Store::stream_halves ? simd::bytes / 2 : simd::bytes;
+  const std::size_t nspans = cov.covered.size();
+  const CoveredSpan* spans = cov.covered.data();
+  const bool nt_weighting = cov.weighting == Weighting::noble_torczynski;
+  const double* in10[10] = {cov.E.data(),      cov.EU[0].data(),  cov.EU[1].data(),  cov.EU[2].data(),  cov.EUU[0].data(),
+                            cov.EUU[1].data(), cov.EUU[2].data(), cov.EUU[3].data(), cov.EUU[4].data(), cov.EUU[5].data()};
+  double* out4[4] = {cov.q.data(), cov.m[0].data(), cov.m[1].data(), cov.m[2].data()};
+#pragma omp parallel if (cov.slots > 2048)
+  {
+    const FixedRates<T, Collision> rates(col, omega);
+    const T x = T(1) / omega - T(0.5);
+    const bool nt = nt_weighting;
+    const Force force_t = force;
+    std::ptrdiff_t pull[Q];
+    const T* rin[Q];
+    T* rout[Q];
+    const double* rsin[10];
+    double* rsout[4];
+    for (int i = 0; i < Q; ++i) pull[i] = -g.offset(c[i][0], c[i][1], c[i][2]);
+#pragma omp for schedule(static)
+    for (std::size_t sp = 0; sp < nspans; ++sp) {
+      const std::size_t base = spans[sp].start, n = spans[sp].length, slot0 = spans[sp].slot;
+      for (int i = 0; i < Q; ++i) {
+        rin[i] = src[i] + (std::ptrdiff_t(base) + pull[i]);
+        rout[i] = dst[i] + base;
+      }
+      for (int a = 0; a < 10; ++a) rsin[a] = in10[a] + slot0;
+      for (int a = 0; a < 4; ++a) rsout[a] = out4[a] + slot0;
+      const T* rpf[Q];  // prefetch of the source rows kAhead spans on (as lbm::stream_collide_spans)
+      const std::size_t ahead = sp + kAhead < nspans ? spans[sp + kAhead].start : base;
+      for (int i = 0; i < Q; ++i) rpf[i] = src[i] + (std::ptrdiff_t(ahead) + pull[i]);
+      std::size_t k = 0;
+      if constexpr (streaming)  // scalar head up to alignment
+        for (; k < n && !simd::aligned(rout[0] + k, align); ++k)
+          pull_update_psm<Store::scalar>(rin, rout, rsin, rsout, k, base + k, rates, x, nt, force_t);
+      for (; k + W <= n; k += W) {
+        for_q<Q>([&](auto i) __attribute__((always_inline)) { __builtin_prefetch(rpf[i] + k, 0, 3); });
+        pull_update_psm<mode>(rin, rout, rsin, rsout, k, base + k, rates, x, nt, force_t);
+      }
+      for (; k < n; ++k) pull_update_psm<Store::scalar>(rin, rout, rsin, rsout, k, base + k, rates, x, nt, force_t);
+    }
+    if constexpr (streaming) stream_fence();
+  }
+}
+
+// The PSM pass over the covered spans; the specialised register kernel where the scene allows it.
+template <class T, class Collision, class Relax, class Force>
+void stream_collide_psm(const Grid& g, const Populations<T>& src, Populations<T>& dst, SolidCoverage& cov,
+                        const Collision& col, const Relax& relax, const Force& force, bool streaming_stores) {
+  if (cov.covered.empty()) return;
+  if constexpr (std::is_same_v<Relax, ConstantOmega<T>> &&
+                (std::is_same_v<Collision, BGK> || std::is_same_v<Collision, TRT>) &&
+                (std::is_same_v<Force, NoForce<T>> || std::is_same_v<Force, UniformAcceleration<T>>)) {
+    switch (register_store_mode(g, dst, streaming_stores)) {
+      case Store::stream: stream_collide_psm_spans<Store::stream>(g, src, dst, cov, col, relax.omega, force); break;
+      case Store::stream_halves: stream_collide_psm_spans<Store::stream_halves>(g, src, dst, cov, col, relax.omega, force); break;
+      default: stream_collide_psm_spans<Store::vector>(g, src, dst, cov, col, relax.omega, force);
+    }
+  } else {
+    stream_collide_psm_generic(g, src, dst, cov, col, relax, force);
   }
 }
 

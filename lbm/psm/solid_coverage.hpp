@@ -10,11 +10,12 @@
 // in the kernel from E and the cell's own tau of this step (so rheology/LES stay fresh):
 //   B = E (tau - 1/2) / ((1 - E) + (tau - 1/2)),   B_s = B eps_s / E   (see docs/psm.md, "several
 // particles per cell": for one contribution this is exactly NT's B(eps_s)).
-// The kernel returns per slot q = (B/E) rho and m = (B/E) rho u (u with the Guo half-force shift),
-// and the cell's body-force density fb, from which coupling/ forms the force on contribution s:
-//   F_s = sum_cells eps_s (m - q u_s - fb) = sum_cells [B_s rho (u - u_s) - eps_s F]   (lattice,
+// The kernel returns per slot q = (B/E) rho and m = (B/E) rho u - F (u with the Guo half-force
+// shift, F the cell's body-force density), from which coupling/ forms the force on contribution s:
+//   F_s = sum_cells eps_s (m - q u_s) = sum_cells [B_s rho (u - u_s) - eps_s F]   (lattice,
 // kinematic): the momentum the fluid gives s in the collision, and the body force on the fluid
-// that s displaces handed back to s (buoyancy; lbm/psm/psm_kernel.hpp, docs/psm.md).
+// that s displaces handed back to s (buoyancy; lbm/psm/psm_kernel.hpp, docs/psm.md). F is folded
+// into m so the kernel writes 4 numbers per slot, not 7 (memory traffic: docs/performance.md).
 // All arrays are SoA and sized by the builder; nothing is allocated by the kernel.
 #include <cstddef>
 #include <cstdint>
@@ -48,8 +49,7 @@ struct SolidCoverage {
   std::vector<double> EUU[6];
   // outputs per slot, written by the PSM kernel
   std::vector<double> q;
-  std::vector<double> m[3];
-  std::vector<double> fb[3];  // body-force density F of the cell in this step (for the buoyancy term)
+  std::vector<double> m[3];   // (B/E) rho u - F: F the cell's body-force density (the buoyancy term)
 
   // Grows the per-slot arrays to hold n slots (amortised: capacity is kept between steps).
   void resize(std::size_t n) {
@@ -61,7 +61,6 @@ struct SolidCoverage {
     for (auto& a : EU) a.resize(cap);
     for (auto& a : EUU) a.resize(cap);
     for (auto& a : m) a.resize(cap);
-    for (auto& a : fb) a.resize(cap);
   }
 };
 

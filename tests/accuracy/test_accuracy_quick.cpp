@@ -6,7 +6,10 @@
 //   drag        |K/K_ZH - 1| falls with the sphere diameter in cells;
 //   mach        the u_lb = 0.1 run is closer to the u_lb = 0.05 one than the u_lb = 0.2 run;
 //   subcycling  the rebound and the peak bed force with 4 DEM sub-steps are closer to the 16 sub-step
-//               run than with 1.
+//               run than with 1;
+//   slope       the miniature slope impact at dx = 2 and 1 cm (no exact answer): twice the steps,
+//               fluid mass conserved, and the finer run's water reaches the barrier early (a 0.2 m
+//               column released on 35 degrees, 0.6 m upstream: ballistic ~0.45 s).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -148,6 +151,20 @@ TEST(AccuracyCostQuick, SubcyclingPeakForceConverges) {
   EXPECT_LT(num(t[1], "err_peak_force"), num(t[0], "err_peak_force"));  // the contact resolved by more DEM steps
   EXPECT_LT(num(t[1], "err_rebound"), num(t[0], "err_rebound"));
   for (const auto& row : t) EXPECT_GT(num(row, "impact_speed_m_s"), 0.0) << "no contact with the bed";
+}
+
+TEST(AccuracyCostQuick, SlopeImpactTableAgainstLatticeSpacing) {
+  const auto t = quick_study("slope", 2);  // dx = 2 cm, 1 cm (reference)
+  ASSERT_EQ(t.size(), 2u);
+  EXPECT_DOUBLE_EQ(num(t[1], "steps"), 2.0 * num(t[0], "steps"));  // dt ~ dx at a fixed lattice velocity
+  for (const auto& row : t) {
+    EXPECT_LT(std::fabs(num(row, "max_mass_error")), 1e-10);
+    EXPECT_GT(num(row, "stage_dem_s"), 0.0);
+    EXPECT_GT(num(row, "broken_final"), 0.0);  // breakage is on in the miniature
+  }
+  EXPECT_GT(num(t[1], "F_total_max_N"), 0.0);
+  EXPECT_LT(num(t[1], "t_arrival_barrier_s"), 1.0);
+  EXPECT_TRUE(std::isfinite(num(t[0], "err_Fr")));
 }
 
 TEST(AccuracyCostCli, BadInputIsExitTwoAndWritesNothing) {
