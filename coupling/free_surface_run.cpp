@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "coupling/coupled_step_state.hpp"
+#include "coupling/fluid_watchdog.hpp"
 #include "coupling/fluid_run.hpp"
 #include "io/state_archive.hpp"
 #include "lbm/free_surface/free_surface_state.hpp"
@@ -76,16 +77,13 @@ struct FreeSurfaceRunT final : Simulation::FluidRun {
 
   void fill(Record& r, const lbm::UnitConverter& uc, int nwalls) const override {
     double ke = 0, ux = 0, umax = 0, front = 0;
-    std::size_t n = 0, bad = 0;
-    std::array<int, 3> where{0, 0, 0};
+    std::size_t n = 0;
+    FluidCellCheck check;
     solver.for_each_active([&](std::size_t c, int x, int y, int z) {
       const double rho = solver.density(c);
       const auto u = solver.velocity(c);
       const double s2 = u[0] * u[0] + u[1] * u[1] + u[2] * u[2];
-      if (!std::isfinite(rho) || !std::isfinite(s2) || rho <= 0 || s2 > 0.3 * 0.3) {
-        if (!bad++) where = {x, y, z};
-        return;
-      }
+      if (!check.ok(rho, s2, x, y, z)) return;
       const double eps = std::clamp(solver.fill(c), 0.0, 1.0);
       ke += 0.5 * rho * eps * s2;
       ux += u[0];
@@ -93,14 +91,7 @@ struct FreeSurfaceRunT final : Simulation::FluidRun {
       if (eps >= 0.5) front = std::max(front, double(x) - 0.5);
       ++n;
     });
-    if (bad) {
-      std::ostringstream o;
-      o << "watchdog: step " << solver.steps_done() << ": " << bad << " liquid/interface cells non-finite, non-positive density "
-        << "or lattice speed > 0.3; first at cell (" << where[0] << "," << where[1] << "," << where[2]
-        << "). Likely cause: the flow is faster than time.max_velocity assumed, or under-resolved shear "
-           "(effects.turbulence = \"smagorinsky\")";
-      throw WatchdogError(o.str());
-    }
+    check.throw_if_bad(solver.steps_done(), uc.steps_to_time(double(solver.steps_done())), "liquid/interface cells");
     const double dv = uc.dx() * uc.dx() * uc.dx();
     r.kinetic_energy = ke * rho_ref * dv * std::pow(uc.dx() / uc.dt(), 2);
     r.mean_velocity_x = n ? uc.velocity_to_si(ux / double(n)) : 0.0;

@@ -6,6 +6,7 @@
 
 #include "coupling/dem_setup.hpp"
 #include "coupling/fluid_run.hpp"
+#include "coupling/fluid_watchdog.hpp"
 #include "coupling/free_surface_run.hpp"
 #include "coupling/overlap_watchdog.hpp"
 #include "coupling/scene_memory.hpp"
@@ -67,9 +68,8 @@ struct Simulation::FluidRunT final : Simulation::FluidRun {
   void fill(Record& r, const lbm::UnitConverter& uc, int walls) const override {
     const lbm::Grid& g = solver.grid();
     double ke = 0, ux = 0, umax = 0;
-    std::size_t n = 0, bad = 0;
-    std::array<int, 3> where{0, 0, 0};
-    double bad_value = 0;
+    std::size_t n = 0;
+    FluidCellCheck check;
     for (int z = 1; z <= g.nz; ++z)
       for (int y = 1; y <= g.ny; ++y)
         for (int x = 1; x <= g.nx; ++x) {
@@ -78,24 +78,13 @@ struct Simulation::FluidRunT final : Simulation::FluidRun {
           const double rho = solver.density(c);
           const auto u = solver.velocity(c);
           const double s2 = u[0] * u[0] + u[1] * u[1] + u[2] * u[2];
-          if (!std::isfinite(rho) || !std::isfinite(s2) || rho <= 0 || s2 > 0.3 * 0.3) {
-            if (!bad++) { where = {x, y, z}; bad_value = std::isfinite(rho) && rho > 0 ? std::sqrt(s2) : rho; }
-            continue;
-          }
+          if (!check.ok(rho, s2, x, y, z)) continue;
           ke += 0.5 * rho * s2;
           ux += u[0];
           umax = std::max(umax, std::sqrt(s2));
           ++n;
         }
-    if (bad) {
-      std::ostringstream o;
-      o << "watchdog: step " << solver.steps_done() << ", t = " << uc.steps_to_time(double(solver.steps_done())) << " s: " << bad
-        << " cells non-finite, non-positive density or lattice speed > 0.3; first at cell (" << where[0] << "," << where[1] << ","
-        << where[2] << ") value " << bad_value
-        << ". Likely cause: the flow is faster than time.max_velocity assumed (lower lattice_velocity or dt) or under-resolved "
-           "shear (enable effects.turbulence = \"smagorinsky\" or refine dx)";
-      throw WatchdogError(o.str());
-    }
+    check.throw_if_bad(solver.steps_done(), uc.steps_to_time(double(solver.steps_done())), "cells");
     const double dv = uc.dx() * uc.dx() * uc.dx();
     r.kinetic_energy = ke * rho_ref * dv * std::pow(uc.dx() / uc.dt(), 2);
     r.mean_velocity_x = n ? uc.velocity_to_si(ux / double(n)) : 0.0;

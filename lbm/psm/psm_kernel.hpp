@@ -113,10 +113,11 @@ template <class Col, bool forced, class U>
     } else {
       di = -omega_p * (si - seqi);
       dob = -omega_p * (so - seqo);
-      if constexpr (forced) {
+      if constexpr (forced) {  // S_i = w_i [3 (c_i - u).F + 9 (c_i.u)(c_i.F)]: even part +- odd part over the pair
         const U cF = cx * F[0] + cy * F[1] + cz * F[2];
-        di += kp * (U(w[i]) * (U(3) * (cF - uF) + U(9) * cu * cF));
-        dob += kp * (U(w[i]) * (U(3) * (-cF - uF) + U(9) * cu * cF));
+        const U s_even = kp * (U(w[i]) * (U(9) * cu * cF - U(3) * uF)), s_odd = kp * (U(w[i]) * U(3) * cF);
+        di += s_even + s_odd;
+        dob += s_even - s_odd;
       }
     }
     // solid: sum_s B_s Omega^s in shifted form
