@@ -11,11 +11,11 @@
 #include <fstream>
 #include <sstream>
 
+#include "apps/frame_export/frame_export.hpp"
 #include "coupling/progress.hpp"
 #include "coupling/simulation.hpp"
 #include "io/output_dir.hpp"
 #include "io/time_series.hpp"
-#include "io/vdb_frames.hpp"
 #include "lbm/units.hpp"
 #include "run_checkpoints.hpp"
 
@@ -141,34 +141,17 @@ int main(int argc, char** argv) {
     const double frame_dt = sc.particles.frame_interval > 0 ? sc.particles.frame_interval : sc.time.end / 10.0;
     auto write_frame = [&] {
       if (!sim->has_particles() || sim->time() + 1e-12 < run.next_particle_frame) return;
-      const auto f = sim->particle_frame();
       char name[64];
       std::snprintf(name, sizeof name, "/particles_%04ld.h5", run.particle_frames++);
-      io::write_arrays_atomically(out + name, {{"x", "m", f.x}, {"y", "m", f.y}, {"z", "m", f.z}, {"radius", "m", f.radius},
-                                               {"vx", "m/s", f.vx}, {"vy", "m/s", f.vy}, {"vz", "m/s", f.vz}, {"type", "1", f.type}},
-                                  {{"time", std::to_string(sim->time())}, {"types", "0 unbreakable, 1 breakable"}});
+      frames::write_particle_frame(*sim, out + name);
       run.next_particle_frame += frame_dt;
     };
     auto write_vdb = [&] {
       if (!sim->has_free_surface() || !sc.output.frames || sim->time() + 1e-12 < run.next_vdb_frame) return;
-      const auto ff = sim->fluid_frame();
-      io::VdbFrame v;
-      v.voxel_size = ff.dx;
-      v.origin = ff.origin;
-      v.voxels = ff.ijk;
-      v.time = sim->time();
-      v.add_scalar("fill", ff.fill);
-      v.add_scalar("density", ff.density, "kg/m^3");
-      v.add_vector("velocity", ff.velocity, "m/s");
-      v.metadata.push_back({"scene", sc.name});
       std::filesystem::create_directories(out + "/frames");
       char name[64];
       std::snprintf(name, sizeof name, "/frames/fluid_%04ld.vdb", run.vdb_frames++);
-      try {
-        io::write_vdb_frame(out + name, v);
-      } catch (const io::VdbError& e) {
-        throw io::IoError(e.what());
-      }
+      frames::write_vdb_frame(*sim, out + name, sc.name, sc.domain.dx);  // fluid grids, and particles as points
       run.next_vdb_frame += sc.output.frame_interval;
     };
     bool can_checkpoint = true;  // false once the run's solvers said they cannot be checkpointed

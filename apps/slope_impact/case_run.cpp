@@ -5,9 +5,9 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "apps/frame_export/frame_export.hpp"
 #include "coupling/progress.hpp"
 #include "io/time_series.hpp"
-#include "io/vdb_frames.hpp"
 
 namespace slope {
 
@@ -17,49 +17,6 @@ int find(const std::vector<std::string>& names, const std::string& n) {
   for (std::size_t i = 0; i < names.size(); ++i)
     if (names[i] == n) return int(i);
   return -1;
-}
-
-void write_particles(const coupling::Simulation& sim, const std::string& path) {
-  const auto f = sim.particle_frame();
-  io::write_arrays_atomically(path, {{"x", "m", f.x}, {"y", "m", f.y}, {"z", "m", f.z}, {"radius", "m", f.radius},
-                                     {"vx", "m/s", f.vx}, {"vy", "m/s", f.vy}, {"vz", "m/s", f.vz}, {"type", "1", f.type}},
-                              {{"time", std::to_string(sim.time())}, {"types", "0 unbreakable, 1 breakable"}});
-}
-
-// One OpenVDB frame: the fluid's grids over its liquid and interface voxels (free surface) and
-// the particles as a point grid (radius, velocity, type), whichever the scene has.
-void write_vdb(const coupling::Simulation& sim, const std::string& path, const std::string& scene_name, double voxel) {
-  io::VdbFrame v;
-  v.voxel_size = voxel;
-  v.time = sim.time();
-  if (sim.has_free_surface()) {
-    const auto ff = sim.fluid_frame();
-    v.voxel_size = ff.dx;
-    v.origin = ff.origin;
-    v.voxels = ff.ijk;
-    v.add_scalar("fill", ff.fill);
-    v.add_scalar("density", ff.density, "kg/m^3");
-    v.add_vector("velocity", ff.velocity, "m/s");
-    if (!ff.fines.empty()) v.add_scalar("fines", ff.fines);
-    if (!ff.solid.empty()) v.add_scalar("solid_fraction", ff.solid);
-  }
-  if (sim.has_particles()) {
-    const auto pf = sim.particle_frame();
-    auto& P = v.points;
-    for (std::size_t k = 0; k < pf.x.size(); ++k) {
-      P.position.push_back({float(pf.x[k]), float(pf.y[k]), float(pf.z[k])});
-      P.radius.push_back(float(pf.radius[k]));
-      P.velocity.push_back({float(pf.vx[k]), float(pf.vy[k]), float(pf.vz[k])});
-      P.type.push_back(std::int32_t(pf.type[k]));
-    }
-  }
-  v.metadata.push_back({"scene", scene_name});
-  v.metadata.push_back({"particle_types", "0 unbreakable, 1 breakable"});
-  try {
-    io::write_vdb_frame(path, v);
-  } catch (const io::VdbError& e) {
-    throw io::IoError(e.what());
-  }
 }
 
 }  // namespace
@@ -166,12 +123,12 @@ CaseSeries run_case(const scene::Scene& sc, const std::string& out, const RunOpt
     char name[64];
     if (sim.has_particles()) {
       std::snprintf(name, sizeof name, "/particles_%04ld.h5", frames);
-      write_particles(sim, out + name);
+      frames::write_particle_frame(sim, out + name);
     }
     if (sim.has_free_surface() || sim.has_particles()) {
       // fluid_NNNN.vdb holds the fluid grids and the particle point grid; particles_NNNN.vdb a dry scene's points
       std::snprintf(name, sizeof name, sim.has_free_surface() ? "/frames/fluid_%04ld.vdb" : "/frames/particles_%04ld.vdb", frames);
-      write_vdb(sim, out + name, sc.name, sc.effects.fluid ? sc.domain.dx : 0.01);
+      frames::write_vdb_frame(sim, out + name, sc.name, sc.effects.fluid ? sc.domain.dx : 0.01);
     }
     ++frames;
   };
