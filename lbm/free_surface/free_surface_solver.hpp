@@ -73,10 +73,13 @@
 #include "lbm/d3q19.hpp"
 #include "lbm/equilibrium.hpp"
 #include "lbm/free_surface/cell_flags.hpp"
+#include "lbm/free_surface/liquid_run_simd.hpp"
 #include "lbm/geometry.hpp"
 #include "lbm/populations.hpp"
 #include "lbm/psm/psm_kernel.hpp"
 #include "lbm/relaxation.hpp"
+#include "lbm/stream_collide_simd.hpp"
+#include "lbm/streaming_store.hpp"
 
 namespace lbm {
 
@@ -240,12 +243,17 @@ class FreeSurfaceSolver {
   std::vector<std::uint8_t> near_wall_;   // 1 where a link may end in a wall (static; see setup)
   std::vector<Span> spans_;
   std::size_t spans_rows_ = 0, active_cells_ = 0;
-  std::vector<std::pair<std::size_t, std::size_t>> periodic_pairs_;  // (ghost, image), by image row
+  struct PeriodicPair {
+    std::size_t ghost, image;
+    std::uint32_t pulled;  // bit i: population i of the ghost is pulled by an interior cell
+  };
+  std::vector<PeriodicPair> periodic_pairs_;  // by image row
   struct PeriodicRun {
     std::size_t begin, end, row;
     bool was_active;
   };
   std::vector<PeriodicRun> periodic_runs_;
+  std::vector<std::vector<PeriodicPair>> tl_copy_;  // per thread: this exchange's liquid ghosts
   std::vector<std::size_t> to_fill_, to_empty_, created_;
   std::vector<Excess> excess_;
   std::vector<std::vector<std::size_t>> tl_fill_, tl_empty_;
@@ -276,7 +284,7 @@ void FreeSurfaceSolver<T, Relax>::setup() {
   if (!(p_.rho_gas > 0.0)) throw std::invalid_argument("FreeSurfaceSolver: rho_gas must be positive");
   f_.allocate(g.cells(), 0);
   g_.allocate(g.cells(), 2048 + 128);  // half a page (+2 lines) off f_, 64-byte aligned
-  flags_.assign(g.cells(), fs::kWall);
+  flags_.assign(g.cells() + simd::bytes, fs::kWall);  // padded: the register path loads a register's width of flags
   mass_.assign(g.cells(), 0.0);
   fill_.assign(g.cells(), 0.0);
   rho_.assign(g.cells(), T(p_.rho_gas));
@@ -290,27 +298,40 @@ void FreeSurfaceSolver<T, Relax>::setup() {
         if (w == Geometry::kFluid) flags_[c] = fs::kGas;
         else if (w == Geometry::kPeriodic) {
           flags_[c] = fs::kGas;
-          periodic_pairs_.push_back({c, geo_.periodic_image(x, y, z)});
+          // an interior cell pulls f_i from this ghost only if c_i points inwards on every axis
+          // on which the ghost lies outside
+          const int p[3] = {x, y, z}, n[3] = {g.nx, g.ny, g.nz};
+          std::uint32_t pulled = 0;
+          for (int i = 1; i < d3q19::Q; ++i) {
+            bool in = true;
+            for (int a = 0; a < 3; ++a) {
+              if (p[a] == 0) in = in && d3q19::c[i][a] == 1;
+              if (p[a] == n[a] + 1) in = in && d3q19::c[i][a] == -1;
+            }
+            if (in) pulled |= std::uint32_t(1) << i;
+          }
+          periodic_pairs_.push_back({c, geo_.periodic_image(x, y, z), pulled});
         }
       }
   auto image_row = [&](std::size_t cell) { return cell / g.sx; };  // = z * sy + y
   std::sort(periodic_pairs_.begin(), periodic_pairs_.end(), [&](const auto& a, const auto& b) {
-    return image_row(a.second) != image_row(b.second) ? image_row(a.second) < image_row(b.second) : a.first < b.first;
+    return image_row(a.image) != image_row(b.image) ? image_row(a.image) < image_row(b.image) : a.ghost < b.ghost;
   });
   for (std::size_t k = 0; k < periodic_pairs_.size();) {
     std::size_t e = k;
-    while (e < periodic_pairs_.size() && image_row(periodic_pairs_[e].second) == image_row(periodic_pairs_[k].second)) ++e;
-    periodic_runs_.push_back({k, e, image_row(periodic_pairs_[k].second), true});
+    while (e < periodic_pairs_.size() && image_row(periodic_pairs_[e].image) == image_row(periodic_pairs_[k].image)) ++e;
+    periodic_runs_.push_back({k, e, image_row(periodic_pairs_[k].image), true});
     k = e;
   }
   if (p_.model == CollisionModel::bgk) collision_ = BGK{};
   else collision_ = TRT{p_.magic};
   tl_fill_.resize(omp_get_max_threads());
   tl_empty_.resize(omp_get_max_threads());
+  tl_copy_.resize(omp_get_max_threads());
   static_spans_ = geo_.fluid_spans();
   // Cells none of whose links can end in a wall (walls are static; a periodic ghost is a wall only
   // if its image is): their liquid runs take the kernel's bulk path, without per-link flag tests.
-  near_wall_.assign(g.cells(), 1);
+  near_wall_.assign(g.cells() + simd::bytes, 1);  // padded like flags_
   auto may_be_wall = [&](std::size_t nb) {
     const auto w = geo_.wall(nb);
     if (w == Geometry::kFluid) return false;
@@ -385,22 +406,37 @@ void FreeSurfaceSolver<T, Relax>::step() {
 }
 
 // Step 0: periodic ghosts mirror their images (flags and fill always; populations only for
-// liquid/interface images, so gas costs one byte per ghost).
+// liquid/interface images, so gas costs one byte per ghost, and only those the interior pulls:
+// no kernel, conversion or fines pass reads a ghost's other populations, all resolve to the image).
 template <class T, class Relax>
 void FreeSurfaceSolver<T, Relax>::periodic_exchange() {
   // Ghosts are grouped by the (y,z) row of their image: only rows that hold liquid now, or held it
-  // at the previous exchange (so that their ghosts learn they became gas), are copied.
-  for (auto& run : periodic_runs_) {
-    const bool active = row_active_[run.row] != 0;
-    if (!active && !run.was_active) continue;
-    run.was_active = active;
-    for (std::size_t k = run.begin; k < run.end; ++k) {
-      const auto [gh, im] = periodic_pairs_[k];
-      const std::uint8_t fl = flags_[im] & fs::kTypeMask;
-      flags_[gh] = fl;
-      fill_[gh] = fill_[im];
-      if (fl & (fs::kLiquid | fs::kInterface))
-        for (int i = 0; i < d3q19::Q; ++i) f_[i][gh] = f_[i][im];
+  // at the previous exchange (so that their ghosts learn they became gas), are copied. Each
+  // thread copies the populations of the liquid ghosts its rows hold, one array at a time.
+  const std::size_t nruns = periodic_runs_.size();
+#pragma omp parallel if (periodic_pairs_.size() > 16384)
+  {
+    auto& copy = tl_copy_[omp_get_thread_num()];
+    copy.clear();
+#pragma omp for schedule(static)
+    for (std::size_t r = 0; r < nruns; ++r) {
+      auto& run = periodic_runs_[r];
+      const bool active = row_active_[run.row] != 0;
+      if (!active && !run.was_active) continue;
+      run.was_active = active;
+      for (std::size_t k = run.begin; k < run.end; ++k) {
+        const PeriodicPair& pr = periodic_pairs_[k];
+        const std::uint8_t fl = flags_[pr.image] & fs::kTypeMask;
+        flags_[pr.ghost] = fl;
+        fill_[pr.ghost] = fill_[pr.image];
+        if (fl & (fs::kLiquid | fs::kInterface)) copy.push_back(pr);
+      }
+    }
+    // the populations the interior pulls from the ghosts (5 of 19 on a face)
+    for (int i = 1; i < d3q19::Q; ++i) {
+      T* f = f_[i];
+      for (const PeriodicPair& pr : copy)
+        if (pr.pulled >> i & 1) f[pr.ghost] = f[pr.image];
     }
   }
 }
@@ -435,6 +471,7 @@ void FreeSurfaceSolver<T, Relax>::kernel(const Col& col) {
   const T rhoG = T(p_.rho_gas);
   psm::SolidCoverage* cov = coverage_;
   const bool nt_weighting = cov && cov->weighting == psm::Weighting::noble_torczynski;
+  const bool stream = register_store_mode(g, g_, true) == Store::stream;  // outputs aligned alike
 #pragma omp parallel if (active_cells_ > 32768)
   {
     const Col col_t = col;
@@ -450,6 +487,11 @@ void FreeSurfaceSolver<T, Relax>::kernel(const Col& col) {
     const std::uint8_t* flags = flags_.data();
     const std::uint8_t* near_wall = near_wall_.data();
     const double* fill = fill_.data();
+    double* mass = mass_.data();
+    T* rho_p = rho_.data();
+    T* const u_p[3] = {u_[0].data(), u_[1].data(), u_[2].data()};
+    constexpr std::size_t W = std::size_t(simd::Vec<T>::width);
+    const std::size_t aligned_cell = g.index(1, 1, 1);  // 64-byte aligned in every array (Populations)
     auto liquid_run = [&](std::size_t c0, std::size_t n, auto walls) __attribute__((always_inline)) {
 #pragma GCC ivdep
       for (std::size_t q = 0; q < n; ++q) {
@@ -487,27 +529,72 @@ void FreeSurfaceSolver<T, Relax>::kernel(const Col& col) {
         u_[0][cell] = u[0]; u_[1][cell] = u[1]; u_[2][cell] = u[2];
       }
     };
+    // Runs of liquid cells a register at a time (providers with a register form): a partial
+    // register up to the alignment of the outputs, whole registers with streaming stores, a partial
+    // tail; a register with a cell next to a wall takes the form with the wall tests. The source
+    // rows of the span kAhead on are prefetched, one line per array and register (as in the plain
+    // core, lbm/stream_collide_simd.hpp).
+    const T* rpf[Q];
+    std::size_t pf_len = 0;
+    auto register_cells = [&](std::size_t q, std::size_t n, auto streamed) __attribute__((always_inline)) {
+      constexpr bool st = decltype(streamed)::value;
+      if constexpr (has_register_form<Relax>::value) {
+        if (fs::any_byte_set(near_wall + q, int(n)))
+          fs::liquid_register<true, st>(in, out, off, q, int(n), flags, fs::kWall, mass, rho_p, u_p, grav, col_t, relax_t);
+        else fs::liquid_register<false, st>(in, out, off, q, int(n), flags, fs::kWall, mass, rho_p, u_p, grav, col_t, relax_t);
+      }
+    };
+    auto register_run = [&](std::size_t base, std::size_t k, std::size_t k1) __attribute__((always_inline)) {
+      std::size_t q = base + k;
+      const std::size_t e = base + k1;
+      if (stream) {
+        const std::size_t head = std::min(e - q, (W - (q - aligned_cell) % W) % W);
+        if (head) register_cells(q, head, std::false_type{});
+        q += head;
+      }
+      for (; q + W <= e; q += W) {
+        if (q - base < pf_len) for_q<Q>([&](auto i) __attribute__((always_inline)) { __builtin_prefetch(rpf[i] + (q - base), 0, 3); });
+        if (stream) register_cells(q, W, std::true_type{});
+        else register_cells(q, W, std::false_type{});
+      }
+      if (q < e) register_cells(q, e - q, std::false_type{});
+    };
 #pragma omp for schedule(dynamic, 16)
     for (std::size_t sp = 0; sp < nspans; ++sp) {
       const std::size_t base = spans_[sp].start, len = spans_[sp].length;
+      if constexpr (has_register_form<Relax>::value) {
+        const std::size_t a = sp + kAhead < nspans ? sp + kAhead : sp;
+        for (int i = 0; i < Q; ++i) rpf[i] = in[i] + (std::ptrdiff_t(spans_[a].start) - off[i]);
+        pf_len = spans_[a].length;
+      }
       std::size_t k = 0;
       while (k < len) {
         // Runs of liquid cells take a branch-free path that the compiler vectorises across cells
         // (same structure as the plain core's kernel); interface cells take the general path.
         // Bulk runs (no link can end in a wall) skip the per-link wall tests: with them the byte
-        // flags make GCC take 64 cells per register, more than most runs hold.
+        // flags make GCC take 64 cells per register, more than most runs hold. With a provider
+        // that has a register form, bulk runs go a register of cells at a time (liquid_run_simd.hpp).
         std::size_t k1 = k;
-        while (k1 < len && flags[base + k1] == fs::kLiquid && !near_wall[base + k1]) ++k1;
-        if (k1 > k) {
-          liquid_run(base + k, k1 - k, std::false_type{});
-          k = k1;
-          continue;
-        }
-        while (k1 < len && flags[base + k1] == fs::kLiquid && near_wall[base + k1]) ++k1;
-        if (k1 > k) {
-          liquid_run(base + k, k1 - k, std::true_type{});
-          k = k1;
-          continue;
+        if constexpr (has_register_form<Relax>::value) {
+          while (k1 < len && flags[base + k1] == fs::kLiquid) ++k1;
+          if (k1 > k) {
+            register_run(base, k, k1);
+            k = k1;
+            continue;
+          }
+        } else {
+          while (k1 < len && flags[base + k1] == fs::kLiquid && !near_wall[base + k1]) ++k1;
+          if (k1 > k) {
+            liquid_run(base + k, k1 - k, std::false_type{});
+            k = k1;
+            continue;
+          }
+          while (k1 < len && flags[base + k1] == fs::kLiquid && near_wall[base + k1]) ++k1;
+          if (k1 > k) {
+            liquid_run(base + k, k1 - k, std::true_type{});
+            k = k1;
+            continue;
+          }
         }
         const std::size_t cell = base + k;
         ++k;
@@ -579,6 +666,7 @@ void FreeSurfaceSolver<T, Relax>::kernel(const Col& col) {
         u_[0][cell] = u[0]; u_[1][cell] = u[1]; u_[2][cell] = u[2];
       }
     }
+    if (stream) stream_fence();
   }
 }
 

@@ -29,7 +29,7 @@ void FreeSurfaceSolver<T, Relax>::save_state(Archive& a, const std::string& pref
     a.put(state_detail::buffer_name(prefix, "f", i), f_[i], f_.size());
     a.put(state_detail::buffer_name(prefix, "g", i), g_[i], g_.size());
   }
-  a.put(prefix + "/flags", flags_);
+  a.put(prefix + "/flags", flags_.data(), grid().cells());  // without the padding
   a.put(prefix + "/mass", mass_);
   a.put(prefix + "/fill", fill_);
   a.put(prefix + "/rho", rho_);
@@ -51,7 +51,7 @@ void FreeSurfaceSolver<T, Relax>::restore_state(const Archive& a, const std::str
     a.get(state_detail::buffer_name(prefix, "f", i), f_[i], f_.size());
     a.get(state_detail::buffer_name(prefix, "g", i), g_[i], g_.size());
   }
-  a.get(prefix + "/flags", flags_.data(), flags_.size());
+  a.get(prefix + "/flags", flags_.data(), grid().cells());
   a.get(prefix + "/mass", mass_.data(), mass_.size());
   a.get(prefix + "/fill", fill_.data(), fill_.size());
   a.get(prefix + "/rho", rho_.data(), rho_.size());

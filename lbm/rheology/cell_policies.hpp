@@ -8,6 +8,8 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "lbm/simd.hpp"
+
 namespace lbm::rheology {
 
 // Bits of the per-cell state byte.
@@ -22,6 +24,8 @@ template <class T>
 struct UniformCells {
   static constexpr bool per_cell = false;
   inline T operator()(std::size_t) const { return T(1); }
+  template <class U>
+  inline U at(std::size_t) const { return U(1); }
 };
 
 template <class T>
@@ -30,6 +34,9 @@ struct PerCellFields {
   const T* multiplier;  // M, dimensionless
   const T* density;     // rho_f / rho_ref
   inline T operator()(std::size_t c) const { return multiplier[c] / density[c]; }
+  // the same for the cells c .. c + width of a register (U = simd::Vec<T>), or one cell (U = T)
+  template <class U>
+  inline U at(std::size_t c) const { return simd::load<U>(multiplier + c) / simd::load<U>(density + c); }
 };
 
 struct NoFlags {

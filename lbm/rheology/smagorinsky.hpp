@@ -19,6 +19,7 @@
 #include <algorithm>
 #include <cstddef>
 #include <cmath>
+#include <type_traits>
 
 #include "lbm/rheology/cell_policies.hpp"
 #include "lbm/rheology/strain_rate.hpp"
@@ -33,20 +34,31 @@ struct SmagorinskyOmega {
   Cells cells{};
   Flags flags{};
 
-  // tau for a given b = tau |S| and cell scale a (exposed for tests).
-  inline T tau_of(T b, T a) const {
-    const T tau0 = T(0.5) + T(3) * a * mu0;
-    return T(0.5) * (tau0 + std::sqrt(tau0 * tau0 + T(4) * c2x3 * b));
+  // Also on a register of cells (simd::Vec<T>) when no per-cell state byte is written.
+  static constexpr bool register_form = std::is_same_v<Flags, rheology::NoFlags>;
+
+  // tau for a given b = tau |S| and cell scale a (exposed for tests); U = T or simd::Vec<T>.
+  template <class U>
+  inline U tau_of(U b, U a) const {
+    const U tau0 = U(0.5) + U(3) * a * U(mu0);
+    return U(0.5) * (tau0 + simd::sqrt(tau0 * tau0 + U(4) * U(c2x3) * b));
   }
 
   inline T operator()(std::size_t cell, const T* s, const T* seq, T rho, const T* u, const T* F) const {
     const T b = rheology::strain_rate_times_tau(s, seq, rho, u, F);
     const T t = tau_of(b, cells(cell));
     // branch-free clamp (selects), so the cell loop stays vectorised
-    const T tau = std::min(std::max(t, tau_min), tau_max);
+    const T tau = simd::clamp(t, tau_min, tau_max);
     const std::uint8_t st = t > tau_max ? rheology::kClampedHigh : (t < tau_min ? rheology::kClampedLow : rheology::kYielded);
     flags(cell, st);
     return T(1) / tau;
+  }
+  // the cells cell .. cell + width of a register
+  using V = simd::Vec<T>;
+  inline V operator()(std::size_t cell, const V* s, const V* seq, V rho, const V* u, const V* F) const {
+    static_assert(register_form, "SmagorinskyOmega: the register form writes no per-cell state");
+    const V b = rheology::strain_rate_times_tau(s, seq, rho, u, F);
+    return V(1) / simd::clamp(tau_of(b, cells.template at<V>(cell)), V(tau_min), V(tau_max));
   }
 };
 

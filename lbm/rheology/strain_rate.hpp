@@ -9,11 +9,13 @@
 // Check of the sign: in a uniform flow accelerated by a uniform force, the second moment of one
 // BGK step gives Pi^neq' = (1 - w) Pi^neq - (w/2)(uF + Fu), whose fixed point is -(uF + Fu)/2, so
 // Pc vanishes as it must (no strain); tests/rheology asserts it.
+// T is a scalar or a simd::Vec of cells.
 // b depends only on the pre-collision state of the cell, not on tau: every provider solves its
 // scalar equation for tau given b.
 #include <cmath>
 
 #include "lbm/d3q19.hpp"
+#include "lbm/simd.hpp"
 
 namespace lbm::rheology {
 
@@ -46,7 +48,7 @@ inline T strain_rate_times_tau(const T* s, const T* seq, T rho, const T* u, cons
   T P[6];
   corrected_neq_flux(s, seq, u, F, P);
   const T pp = P[0] * P[0] + P[1] * P[1] + P[2] * P[2] + T(2) * (P[3] * P[3] + P[4] * P[4] + P[5] * P[5]);
-  return T(1.5) / rho * std::sqrt(T(2) * pp);
+  return T(1.5) / rho * simd::sqrt(T(2) * pp);
 }
 
 }  // namespace lbm::rheology

@@ -1,0 +1,127 @@
+// The free surface's register path (lbm/free_surface/liquid_run_simd.hpp: liquid cells a
+// simd::Vec of cells at a time, wall links lane by lane, partial registers at run ends) against its
+// scalar path on the same scene: a dam break in a y-periodic box with walls on x and z, so that
+// bulk, near-wall and interface cells, short and long runs all occur. The providers with a register
+// form (ConstantOmega, SmagorinskyOmega without state bytes) are compared with providers of the
+// same physics that have none (FieldOmega holding the same rate, SmagorinskyOmega writing state
+// bytes): the same flags in every cell and the same mass and populations to round-off.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "lbm/free_surface/free_surface_solver.hpp"
+#include "lbm/rheology/smagorinsky.hpp"
+
+using namespace lbm;
+
+namespace {
+
+const int nx = 43, ny = 5, nz = 24;  // 43: runs that end inside a register
+
+FreeSurfaceParams params(CollisionModel model) {
+  FreeSurfaceParams p;
+  p.model = model;
+  p.tau = 0.52;
+  p.gravity = {0.0, 0.0, -4e-4};
+  return p;
+}
+
+template <class Solver>
+void start(Solver& s) {
+  s.initialize([&](int x, int, int z, double& fill, double& rho, std::array<double, 3>& u) {
+    fill = (x <= 14 && z <= 18) ? 1.0 : 0.0;
+    rho = 1.0 + 3.0 * 4e-4 * std::max(0.0, 18.0 - (z - 0.5));
+    u = {0.0, 0.0, 0.0};
+  });
+}
+
+Geometry box() { return Geometry(Grid(nx, ny, nz), {false, true, false}, {0, 1, 2, 2, 3, 4}); }
+
+struct Diff {
+  std::size_t flag_mismatch = 0, liquid = 0;
+  double mass = 0.0, population = 0.0;
+};
+
+template <class A, class B>
+Diff compare(const A& a, const B& b) {
+  Diff d;
+  const Grid& g = a.grid();
+  for (int z = 1; z <= nz; ++z)
+    for (int y = 1; y <= ny; ++y)
+      for (int x = 1; x <= nx; ++x) {
+        const std::size_t c = g.index(x, y, z);
+        if (a.flag(c) != b.flag(c)) { ++d.flag_mismatch; continue; }
+        if (!(a.flag(c) & (fs::kLiquid | fs::kInterface))) continue;
+        d.liquid += a.flag(c) == fs::kLiquid;
+        d.mass = std::max(d.mass, std::fabs(a.mass(c) - b.mass(c)));
+        for (int i = 0; i < d3q19::Q; ++i) d.population = std::max(d.population, std::fabs(a.population(i, c) - b.population(i, c)));
+      }
+  return d;
+}
+
+template <class T, class RA, class RB>
+void run_pair(RA ra, RB rb, CollisionModel model, int steps, double tol) {
+  static_assert(has_register_form<RA>::value && !has_register_form<RB>::value);
+  FreeSurfaceSolver<T, RA> a(box(), params(model), ra);
+  FreeSurfaceSolver<T, RB> b(box(), params(model), rb);
+  start(a);
+  start(b);
+  const double m0 = a.total_mass();
+  std::size_t conversions = 0;
+  for (int n = 0; n < steps; ++n) {
+    a.step();
+    b.step();
+    conversions += a.last_conversions().filled + a.last_conversions().emptied;
+  }
+  const Diff d = compare(a, b);
+  EXPECT_EQ(d.flag_mismatch, 0u);
+  EXPECT_GT(d.liquid, 1000u) << "the scene must hold liquid cells for the comparison to mean anything";
+  EXPECT_LT(d.mass, tol);
+  EXPECT_LT(d.population, tol);
+  EXPECT_LT(std::fabs(a.total_mass() - m0) / m0, 1e-12) << "the register path conserves mass";
+  EXPECT_GT(conversions, 50u) << "the surface must move for the comparison to mean anything";
+  ::testing::Test::RecordProperty("max_population_difference", std::to_string(d.population));
+}
+
+}  // namespace
+
+TEST(FreeSurfaceRegisterPath, ConstantRateTrtEqualsScalarPathDouble) {
+  const int n = box().grid().cells();
+  std::vector<double> omega(n, 1.0 / 0.52);
+  run_pair<double>(ConstantOmega<double>{1.0 / 0.52}, FieldOmega<double>{omega.data()}, CollisionModel::trt, 400, 1e-12);
+}
+
+TEST(FreeSurfaceRegisterPath, ConstantRateBgkEqualsScalarPathDouble) {
+  const int n = box().grid().cells();
+  std::vector<double> omega(n, 1.0 / 0.52);
+  run_pair<double>(ConstantOmega<double>{1.0 / 0.52}, FieldOmega<double>{omega.data()}, CollisionModel::bgk, 400, 1e-12);
+}
+
+TEST(FreeSurfaceRegisterPath, ConstantRateTrtEqualsScalarPathFloat) {
+  const int n = box().grid().cells();
+  std::vector<float> omega(n, float(1.0 / 0.52));
+  run_pair<float>(ConstantOmega<float>{float(1.0 / 0.52)}, FieldOmega<float>{omega.data()}, CollisionModel::trt, 60, 2e-5);
+}
+
+TEST(FreeSurfaceRegisterPath, SmagorinskyEqualsScalarPathDouble) {
+  const int n = box().grid().cells();
+  std::vector<std::uint8_t> state(n, 0);
+  const auto les = make_smagorinsky<double>(0.5 + 1e-4, 0.17);
+  using Scalar = SmagorinskyOmega<double, rheology::UniformCells<double>, rheology::CellFlags>;
+  const Scalar les_scalar{les.mu0, les.c2x3, les.tau_min, les.tau_max, {}, {state.data()}};
+  run_pair<double>(les, les_scalar, CollisionModel::trt, 400, 1e-12);
+}
+
+TEST(FreeSurfaceRegisterPath, SmagorinskyPerCellFieldsEqualsScalarPathDouble) {
+  // per-cell viscosity multiplier and density (the fines' fields), varying from cell to cell
+  const int n = box().grid().cells();
+  std::vector<double> mult(n), dens(n);
+  for (int c = 0; c < n; ++c) { mult[c] = 1.0 + 0.5 * std::sin(0.37 * c); dens[c] = 1.0 + 0.2 * std::cos(0.11 * c); }
+  std::vector<std::uint8_t> state(n, 0);
+  using Reg = SmagorinskyOmega<double, rheology::PerCellFields<double>>;
+  using Scalar = SmagorinskyOmega<double, rheology::PerCellFields<double>, rheology::CellFlags>;
+  const Reg a{1e-3, 3 * 0.17 * 0.17, 0.5 + 1e-9, 1e3, {mult.data(), dens.data()}, {}};
+  const Scalar b{1e-3, 3 * 0.17 * 0.17, 0.5 + 1e-9, 1e3, {mult.data(), dens.data()}, {state.data()}};
+  run_pair<double>(a, b, CollisionModel::trt, 400, 1e-12);
+}
