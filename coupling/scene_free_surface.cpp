@@ -10,6 +10,7 @@ FreeSurfaceOptions parse_free_surface(const Table& t) {
   o.reconstruction = rule == "gas_links" ? lbm::fs::Reconstruction::gas_links : lbm::fs::Reconstruction::gas_and_normal;
   o.hysteresis = t.number_or("hysteresis", 1e-3, {.min = 0.0, .max = 0.1});
   o.isolated_fill = t.number_or("isolated_fill", 1.0, {.min = 0.0, .max = 1.0});
+  o.surface_at_fill = t.choice_or("pressure_datum", "surface", {"surface", "cell_face"}) == "surface";
   t.finish();
   return o;
 }
@@ -73,6 +74,7 @@ DamBreakScene parse_dam_break_scene(const SceneReader& reader, const std::string
     s.reconstruction = o.reconstruction;
     s.hysteresis = o.hysteresis;
     s.isolated_fill = o.isolated_fill;
+    s.surface_at_fill = o.surface_at_fill;
   }
   auto resolve = [&](const std::string& p) {
     const std::filesystem::path q(p);

@@ -14,10 +14,12 @@ struct FreeSurfaceOptions {
   lbm::fs::Reconstruction reconstruction = lbm::fs::Reconstruction::gas_links;
   double hysteresis = 1e-3;
   double isolated_fill = 1.0;
+  bool surface_at_fill = true;
 };
 
 // The [free_surface] table: reconstruction = "gas_links" | "gas_and_normal", hysteresis in [0, 0.1],
-// isolated_fill in [0, 1]. Calls finish() on the table.
+// isolated_fill in [0, 1], pressure_datum = "surface" | "cell_face" (lbm::FreeSurfaceParams::
+// surface_at_fill). Calls finish() on the table.
 FreeSurfaceOptions parse_free_surface(const Table& t);
 
 struct DamBreakScene {

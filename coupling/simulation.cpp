@@ -196,6 +196,7 @@ Simulation::Simulation(const scene::Scene& s) : scene_(s) {
     fp.reconstruction = s.free_surface.reconstruction;
     fp.hysteresis = s.free_surface.hysteresis;
     fp.isolated_fill = s.free_surface.isolated_fill;
+    fp.surface_at_fill = s.free_surface.surface_at_fill;
     FreeSurfaceRunSpec spec;
     spec.scene = &s;
     spec.units = units_.get();

@@ -19,6 +19,8 @@
 //                                       f_i(x) = f_i^eq(rho_G,u) + f_ibar^eq(rho_G,u) - f_ibar(x),
 //                                       for links from gas, and optionally for links arriving
 //                                       against the normal (Reconstruction::gas_and_normal);
+//                                       rho_G is taken at the surface inside the cell and
+//                                       extrapolated hydrostatically to the link (surface_at_fill);
 //                                  (1c) collision with gravity (Guo forcing) through any collision
 //                                       model (BGK/TRT) and any relaxation provider.
 //   2. mark_conversions()          interface -> liquid if m > (1+kappa) rho, -> gas if m < -kappa rho
@@ -92,6 +94,14 @@ struct FreeSurfaceParams {
   double hysteresis = 1e-3;                      // kappa
   fs::Reconstruction reconstruction = fs::Reconstruction::gas_links;
   double isolated_fill = 1.0;  // an interface cell without liquid neighbours empties if eps < this
+  // Where the atmosphere's pressure acts (1b): true: at the surface inside the interface cell,
+  // x_s = x + n (eps - 1/2) (n the unit normal), the gas density of each reconstructed link being
+  // rho_G extrapolated hydrostatically from x_s to the link's midpoint x - c_i/2,
+  //   rho_G,i = rho_G (1 + 3 g.(x - c_i/2 - x_s));
+  // false: rho_G at every link midpoint (Koerner 2005), which puts the pressure datum at the gas
+  // face of the interface cell, i.e. (1 - eps) cells above the surface: the hydrostatic pressure
+  // under a layer is then too high by rho g (1 - eps) dx, first order in dx (tests/free_surface/test_rest.cpp).
+  bool surface_at_fill = true;
 };
 
 // Invariants of the model, measured over the whole domain (tests and run logs).
@@ -151,8 +161,9 @@ class FreeSurfaceSolver {
   FreeSurfaceInvariants invariants() const;
 
   // Gauge force (atmosphere rho_G subtracted) that the liquid exerts on wall w through the coming
-  // streaming step, by momentum exchange: F = sum_links 2 rho_f(x) (f_i(x) - w_i rho_G) c_i (lattice
-  // units; rho_f = rho_f/rho_ref of the cell, 1 without per-cell density).
+  // streaming step, by momentum exchange: F = sum_links 2 phi(x) rho_f(x) (f_i(x) - w_i rho_G) c_i
+  // (lattice units; rho_f = rho_f/rho_ref of the cell, 1 without per-cell density; phi the fluid
+  // share, 1 liquid, eps interface).
   std::array<double, 3> wall_force(int w) const;
 
   // Calls fn(cell, x, y, z) for every liquid and interface cell (interior coordinates).
@@ -467,6 +478,7 @@ void FreeSurfaceSolver<T, Relax>::kernel(const Col& col) {
   const Grid& g = grid();
   const std::size_t nspans = spans_.size();
   const bool use_normal = p_.reconstruction == fs::Reconstruction::gas_and_normal;
+  const bool datum = p_.surface_at_fill && (p_.gravity[0] != 0.0 || p_.gravity[1] != 0.0 || p_.gravity[2] != 0.0);
   const T grav[3] = {T(p_.gravity[0]), T(p_.gravity[1]), T(p_.gravity[2])};
   const T rhoG = T(p_.rho_gas);
   psm::SolidCoverage* cov = coverage_;
@@ -610,8 +622,16 @@ void FreeSurfaceSolver<T, Relax>::kernel(const Col& col) {
           const T usq = T(1.5) * (uo[0] * uo[0] + uo[1] * uo[1] + uo[2] * uo[2]);
           const bool normal_rule = use_normal && !self_liquid;
           double nrm[3] = {0.0, 0.0, 0.0};
-          if (normal_rule) normal(cell, nrm);
+          if (normal_rule || (datum && !self_liquid)) normal(cell, nrm);
           const double ex = fill[cell];
+          // hydrostatic gas density at link midpoints: rho_G (1 + 3 g.(-c_i/2 - n (eps - 1/2)))
+          double gs = 0.0;  // 3 g.(x - x_s)
+          if (datum && !self_liquid) {
+            const double nn = std::sqrt(nrm[0] * nrm[0] + nrm[1] * nrm[1] + nrm[2] * nrm[2]);
+            const double e = std::clamp(ex, 0.0, 1.0) - 0.5;
+            if (nn > 1e-9)
+              for (int d = 0; d < 3; ++d) gs -= 3.0 * p_.gravity[d] * nrm[d] / nn * e;
+          }
           for (int i = 1; i < Q; ++i) {
             const std::size_t nb = cell - off[i];
             const std::uint8_t fn = flags[nb];
@@ -619,7 +639,10 @@ void FreeSurfaceSolver<T, Relax>::kernel(const Col& col) {
             // (1b) f_i = f_i^eq(rho_G,u) + f_ibar^eq(rho_G,u) - f_ibar, in shifted form
             auto reconstruct = [&] {
               const T cu = T(c[i][0]) * uo[0] + T(c[i][1]) * uo[1] + T(c[i][2]) * uo[2];
-              return T(2 * w[i]) * (rhoG * (T(1) + T(4.5) * cu * cu - usq) - T(1)) - fo;
+              const T rg = datum ? T(p_.rho_gas * (1.0 + gs - 1.5 * (c[i][0] * p_.gravity[0] + c[i][1] * p_.gravity[1] +
+                                                                    c[i][2] * p_.gravity[2])))
+                                 : rhoG;
+              return T(2 * w[i]) * (rg * (T(1) + T(4.5) * cu * cu - usq) - T(1)) - fo;
             };
             if (fn & fs::kWall) {
               s[i] = fo;
@@ -920,7 +943,10 @@ std::array<double, 3> FreeSurfaceSolver<T, Relax>::wall_force(int wall) const {
     for (std::uint32_t k = 0; k < sp.length; ++k) {
       const std::size_t cell = sp.start + k;
       const auto x = g.coords(cell);
-      const double rf = fluid_density(cell);  // kinematic formulation: rho_f/rho_ref of the cell
+      // kinematic formulation: rho_f/rho_ref of the cell; an interface cell pushes with the wetted
+      // share of its face, its fill (the side-wall hydrostatic force of a 2-cell layer within 4%,
+      // against 13% with full populations: tests/free_surface/test_rest.cpp)
+      const double rf = fluid_density(cell) * fluid_share(cell);
       for (int i = 1; i < Q; ++i) {
         const int p[3] = {x[0] + c[i][0], x[1] + c[i][1], x[2] + c[i][2]};
         const std::size_t nb = g.index(p[0], p[1], p[2]);

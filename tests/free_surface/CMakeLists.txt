@@ -1,4 +1,4 @@
 debris_add_test(test_free_surface
-  SOURCES test_invariants.cpp test_rest.cpp test_dam_break.cpp test_vdb_frames.cpp test_scene.cpp test_register_path.cpp
+  SOURCES test_invariants.cpp test_rest.cpp test_dam_break.cpp test_vdb_frames.cpp test_scene.cpp test_register_path.cpp test_wall_momentum.cpp
   LIBS debris_lbm debris_io debris_coupling
   TIMEOUT 400)

@@ -1,5 +1,8 @@
 // Free surfaces at rest: a droplet without gravity stays at rest and keeps its mass and shape; a
-// liquid column under gravity settles to hydrostatics and loads the bed with its weight rho g h A.
+// liquid column under gravity settles to hydrostatics and loads the bed with its weight rho g h A;
+// layers whose surface lies anywhere inside a cell put the pressure datum at the surface (the bed
+// force is rho g h A with h the liquid volume over the area) and load a side wall with
+// rho g h^2/2 per unit width, also when only two or three cells deep.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -74,9 +77,57 @@ TEST(FreeSurfaceRest, HydrostaticColumnBedForceIsWeight) {
     const double expected = rho_mean * g * h * A;  // rho g h A
     EXPECT_NEAR(-F[2] / expected, 1.0, 0.01) << "model " << int(model) << " F " << F[2] << " expected " << expected;
     EXPECT_NEAR(h, h0, 0.2);  // the column compresses by ~3 g h / 2
-    EXPECT_LT(std::fabs(-F[2] / (rho_mean * g * A) - h), 1.0);  // pressure datum within one cell
+    EXPECT_LT(std::fabs(-F[2] / (rho_mean * g * A) - h), 0.05);  // pressure datum at the surface (0.5 with the cell-face datum)
     EXPECT_LT(std::fabs(s.total_mass() - m0) / m0, 1e-12);
     // Side walls balance each other.
     EXPECT_NEAR(s.wall_force(0)[0] + s.wall_force(1)[0], 0.0, 1e-3 * expected);
+  }
+}
+
+namespace {
+
+// A layer of depth h0 cells at rest between side walls (x), periodic in y, after settling.
+struct Layer {
+  double h, bed_datum_offset, side_force_ratio;
+};
+Layer settle_layer(double h0, bool surface_at_fill) {
+  const int nx = 8, ny = 4, nz = 30;
+  const double g = 2e-5;
+  FreeSurfaceParams p;
+  p.tau = 0.8;
+  p.gravity = {0.0, 0.0, -g};
+  p.surface_at_fill = surface_at_fill;
+  FreeSurfaceSolver<double> s(Geometry(Grid(nx, ny, nz), {false, true, false}, {0, 1, 2, 2, 2, 3}), p);
+  s.initialize([&](int, int, int z, double& fill, double& rho, std::array<double, 3>& u) {
+    fill = std::clamp(h0 - (z - 1), 0.0, 1.0);
+    rho = 1.0;
+    u = {0.0, 0.0, 0.0};
+  });
+  for (int k = 0; k < 8000; ++k) s.step();
+  double V = 0.0;
+  s.for_each_active([&](std::size_t c, int, int, int) { V += s.fill(c); });
+  const double A = nx * ny, h = V / A, rho_mean = s.total_mass() / V;
+  return {h, -s.wall_force(2)[2] / (rho_mean * g * A) - h, -s.wall_force(0)[0] / (rho_mean * g * h * h / 2 * ny)};
+}
+
+}  // namespace
+
+TEST(FreeSurfaceRest, PressureDatumIsTheSurfaceWhateverTheFill) {
+  // Koerner's reconstruction (rho_G at the link) puts the datum at the interface cell's gas face,
+  // (1 - eps) above the surface: offsets 0.1 .. 0.9 cells, which this bound rejects.
+  for (double h0 : {10.1, 10.3, 10.5, 10.7, 10.9}) {
+    const Layer l = settle_layer(h0, true);
+    EXPECT_LT(std::fabs(l.bed_datum_offset), 0.01) << "h " << l.h;
+  }
+  const Layer old = settle_layer(10.3, false);
+  EXPECT_NEAR(old.bed_datum_offset, 0.7, 0.05) << "the cell-face datum of the plain reconstruction";
+}
+
+TEST(FreeSurfaceRest, SideWallLoadOfThinLayersIsHydrostatic) {
+  // rho g h^2 / 2 per unit width within 5% down to 2.2 cells deep (measured: 3.4-4.0% at 2.2-3.5
+  // cells, 0.2% at 10); the cell-face datum overloads the wall by 4-86% on the same layers.
+  for (double h0 : {2.2, 2.5, 2.8, 3.5, 10.2, 10.5, 10.8}) {
+    const Layer l = settle_layer(h0, true);
+    EXPECT_NEAR(l.side_force_ratio, 1.0, 0.05) << "h " << l.h;
   }
 }
