@@ -503,6 +503,15 @@ void FreeSurfaceSolver<T, Relax>::kernel(const Col& col) {
     T* rho_p = rho_.data();
     T* const u_p[3] = {u_[0].data(), u_[1].data(), u_[2].data()};
     constexpr std::size_t W = std::size_t(simd::Vec<T>::width);
+    const double* in10[10] = {nullptr};
+    double* out4[4] = {nullptr};
+    if (cov) {
+      in10[0] = cov->E.data();
+      for (int a = 0; a < 3; ++a) in10[1 + a] = cov->EU[a].data();
+      for (int a = 0; a < 6; ++a) in10[4 + a] = cov->EUU[a].data();
+      out4[0] = cov->q.data();
+      for (int a = 0; a < 3; ++a) out4[1 + a] = cov->m[a].data();
+    }
     const std::size_t aligned_cell = g.index(1, 1, 1);  // 64-byte aligned in every array (Populations)
     auto liquid_run = [&](std::size_t c0, std::size_t n, auto walls) __attribute__((always_inline)) {
 #pragma GCC ivdep
@@ -548,28 +557,32 @@ void FreeSurfaceSolver<T, Relax>::kernel(const Col& col) {
     // core, lbm/stream_collide_simd.hpp).
     const T* rpf[Q];
     std::size_t pf_len = 0;
-    auto register_cells = [&](std::size_t q, std::size_t n, auto streamed) __attribute__((always_inline)) {
-      constexpr bool st = decltype(streamed)::value;
+    // n cells from q in one register: with the wall tests if one of them is next to a wall;
+    // covered: the PSM collision with the slots of cs.
+    auto register_cells = [&](std::size_t q, std::size_t n, auto streamed, auto covered,
+                              const fs::CoveredSlots* cs) __attribute__((always_inline)) {
+      constexpr bool st = decltype(streamed)::value, cv = decltype(covered)::value;
       if constexpr (has_register_form<Relax>::value) {
         if (fs::any_byte_set(near_wall + q, int(n)))
-          fs::liquid_register<true, st>(in, out, off, q, int(n), flags, fs::kWall, mass, rho_p, u_p, grav, col_t, relax_t);
-        else fs::liquid_register<false, st>(in, out, off, q, int(n), flags, fs::kWall, mass, rho_p, u_p, grav, col_t, relax_t);
+          fs::liquid_register<true, st, cv>(in, out, off, q, int(n), flags, fs::kWall, mass, rho_p, u_p, grav, col_t, relax_t, cs);
+        else fs::liquid_register<false, st, cv>(in, out, off, q, int(n), flags, fs::kWall, mass, rho_p, u_p, grav, col_t, relax_t, cs);
       }
     };
+    const std::false_type plain{};
     auto register_run = [&](std::size_t base, std::size_t k, std::size_t k1) __attribute__((always_inline)) {
       std::size_t q = base + k;
       const std::size_t e = base + k1;
       if (stream) {
         const std::size_t head = std::min(e - q, (W - (q - aligned_cell) % W) % W);
-        if (head) register_cells(q, head, std::false_type{});
+        if (head) register_cells(q, head, std::false_type{}, plain, nullptr);
         q += head;
       }
       for (; q + W <= e; q += W) {
         if (q - base < pf_len) for_q<Q>([&](auto i) __attribute__((always_inline)) { __builtin_prefetch(rpf[i] + (q - base), 0, 3); });
-        if (stream) register_cells(q, W, std::true_type{});
-        else register_cells(q, W, std::false_type{});
+        if (stream) register_cells(q, W, std::true_type{}, plain, nullptr);
+        else register_cells(q, W, std::false_type{}, plain, nullptr);
       }
-      if (q < e) register_cells(q, e - q, std::false_type{});
+      if (q < e) register_cells(q, e - q, std::false_type{}, plain, nullptr);
     };
 #pragma omp for schedule(dynamic, 16)
     for (std::size_t sp = 0; sp < nspans; ++sp) {
@@ -581,11 +594,10 @@ void FreeSurfaceSolver<T, Relax>::kernel(const Col& col) {
       }
       std::size_t k = 0;
       while (k < len) {
-        // Runs of liquid cells take a branch-free path that the compiler vectorises across cells
-        // (same structure as the plain core's kernel); interface cells take the general path.
-        // Bulk runs (no link can end in a wall) skip the per-link wall tests: with them the byte
-        // flags make GCC take 64 cells per register, more than most runs hold. With a provider
-        // that has a register form, bulk runs go a register of cells at a time (liquid_run_simd.hpp).
+        // Runs of liquid cells go a register of cells at a time when the provider has a register
+        // form (liquid_run_simd.hpp; covered liquid cells too), else through a branch-free loop
+        // that the compiler vectorises across cells, bulk runs (no link can end in a wall) without
+        // the per-link wall tests; interface cells and the rest take the general path.
         std::size_t k1 = k;
         if constexpr (has_register_form<Relax>::value) {
           while (k1 < len && flags[base + k1] == fs::kLiquid) ++k1;
@@ -594,6 +606,19 @@ void FreeSurfaceSolver<T, Relax>::kernel(const Col& col) {
             k = k1;
             continue;
           }
+          // liquid cells covered by particles: whole registers with consecutive slots, the rest
+          // (run ends, slot breaks) one at a time by the general path below
+          while (k1 < len && flags[base + k1] == (fs::kLiquid | fs::kSolid)) ++k1;
+          bool done = false;
+          for (; k + W <= k1; k += W) {
+            const std::size_t q = base + k;
+            if (slot_[q + W - 1] - slot_[q] != W - 1) break;
+            const fs::CoveredSlots cs{in10, out4, slot_[q], nt_weighting};
+            if (stream && (q - aligned_cell) % W == 0) register_cells(q, W, std::true_type{}, std::true_type{}, &cs);
+            else register_cells(q, W, std::false_type{}, std::true_type{}, &cs);
+            done = true;
+          }
+          if (done) continue;
         } else {
           while (k1 < len && flags[base + k1] == fs::kLiquid && !near_wall[base + k1]) ++k1;
           if (k1 > k) {

@@ -11,9 +11,12 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
+#include <type_traits>
 
 #include "lbm/d3q19.hpp"
+#include "lbm/collision.hpp"
 #include "lbm/equilibrium.hpp"
+#include "lbm/psm/psm_kernel.hpp"
 #include "lbm/simd.hpp"
 
 namespace lbm::fs {
@@ -36,10 +39,22 @@ inline bool any_byte_set(const std::uint8_t* p, int n) {
 // field stores touch the n cells only. walls: links from wall
 // cells (flags & wall_bit) are bounced back (half-way) and carry no mass. stream: the populations
 // of a whole register go out with non-temporal stores (out[i] + cell aligned to simd::bytes).
-template <bool walls, bool stream, class T, class Col, class Relax>
+// Liquid cells covered by particles (covered = true; whole registers whose slots are consecutive):
+// the PSM collision (lbm/psm/psm_kernel.hpp, psm_collide) in place of the fluid one, the solid
+// moments read from and q = beta rho, m = beta rho u - F written to the coverage's slot arrays from
+// `slot` on, as the scalar general path does for a liquid cell (fluid share 1).
+struct CoveredSlots {
+  const double* const* in10;  // E, EU[3], EUU[6]
+  double* const* out4;        // q, m[3]
+  std::size_t slot;
+  bool nt_weighting;
+};
+
+template <bool walls, bool stream, bool covered, class T, class Col, class Relax>
 [[gnu::flatten]] inline void liquid_register(const T* const* in, T* const* out, const std::ptrdiff_t* off, std::size_t cell,
                                              int n, const std::uint8_t* flags, std::uint8_t wall_bit, double* mass,
-                                             T* rho_out, T* const* u_out, const T* grav, const Col& col, const Relax& relax) {
+                                             T* rho_out, T* const* u_out, const T* grav, const Col& col, const Relax& relax,
+                                             const CoveredSlots* cs = nullptr) {
   using namespace d3q19;
   using V = simd::Vec<T>;
   constexpr int W = V::width;
@@ -68,7 +83,19 @@ template <bool walls, bool stream, class T, class Col, class Relax>
   for (int d = 0; d < 3; ++d) u[d] = (j[d] + V(0.5) * F[d]) * inv_rho;
   equilibrium_shifted(drho, rho, u, seq);
   const V omega = relax(cell, s, seq, rho, u, F);
-  col.collide(s, seq, omega, u, F);
+  if constexpr (covered) {
+    V sol[10];
+    for_q<10>([&](auto a) __attribute__((always_inline)) { sol[a] = psm::load_slots<V>(cs->in10[a] + cs->slot); });
+    V omega_m = omega;
+    if constexpr (std::is_same_v<Col, TRT>) omega_m = col.omega_minus(omega);
+    const V beta = psm::solid_beta(sol[0], V(1) / omega - V(0.5), cs->nt_weighting);
+    psm::psm_collide<Col, true>(s, drho, rho, u, F, omega, omega_m, beta, sol + 1, sol + 4, sol[0]);
+    const V q = beta * rho;
+    psm::store_slots(cs->out4[0] + cs->slot, q);
+    for (int a = 0; a < 3; ++a) psm::store_slots(cs->out4[1 + a] + cs->slot, q * u[a] - F[a]);
+  } else {
+    col.collide(s, seq, omega, u, F);
+  }
   if (n == W) {
     for_q<Q>([&](auto i) __attribute__((always_inline)) {
       if constexpr (stream) s[i].stream(out[i] + cell);

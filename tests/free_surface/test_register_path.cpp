@@ -125,3 +125,61 @@ TEST(FreeSurfaceRegisterPath, SmagorinskyPerCellFieldsEqualsScalarPathDouble) {
   const Scalar b{1e-3, 3 * 0.17 * 0.17, 0.5 + 1e-9, 1e3, {mult.data(), dens.data()}, {state.data()}};
   run_pair<double>(a, b, CollisionModel::trt, 400, 1e-12);
 }
+
+namespace {
+
+// A coverage over the lower part of the column (x 3..20, z 1..12, every y): solid fraction
+// 0.05..0.65 varying from cell to cell, the solid moving at u_s = (0.01, 0, -0.005).
+psm::SolidCoverage make_coverage(const Grid& g) {
+  psm::SolidCoverage cov;
+  std::uint32_t slot = 0;
+  for (int z = 1; z <= 12; ++z)
+    for (int y = 1; y <= ny; ++y) {
+      cov.covered.push_back({g.index(3, y, z), 18, slot});
+      slot += 18;
+    }
+  cov.resize(slot);
+  const double us[3] = {0.01, 0.0, -0.005};
+  for (std::uint32_t k = 0; k < slot; ++k) {
+    const double E = 0.35 + 0.3 * std::sin(0.7 * k);
+    cov.E[k] = E;
+    for (int a = 0; a < 3; ++a) cov.EU[a][k] = E * us[a];
+    const int ab[6][2] = {{0, 0}, {1, 1}, {2, 2}, {0, 1}, {0, 2}, {1, 2}};
+    for (int a = 0; a < 6; ++a) cov.EUU[a][k] = E * us[ab[a][0]] * us[ab[a][1]];
+  }
+  return cov;
+}
+
+}  // namespace
+
+TEST(FreeSurfaceRegisterPath, CoveredLiquidCellsEqualScalarPathDouble) {
+  // covered liquid cells take the PSM collision in registers; the scalar path does them one by one
+  const int n = box().grid().cells();
+  std::vector<double> omega(n, 1.0 / 0.52);
+  for (auto weighting : {psm::Weighting::solid_fraction, psm::Weighting::noble_torczynski}) {
+    FreeSurfaceSolver<double, ConstantOmega<double>> a(box(), params(CollisionModel::trt), {1.0 / 0.52});
+    FreeSurfaceSolver<double, FieldOmega<double>> b(box(), params(CollisionModel::trt), {omega.data()});
+    psm::SolidCoverage ca = make_coverage(a.grid()), cb = make_coverage(b.grid());
+    ca.weighting = cb.weighting = weighting;
+    a.attach_coverage(&ca);
+    b.attach_coverage(&cb);
+    start(a);
+    start(b);
+    double qmax = 0.0, dq = 0.0;
+    for (int k = 0; k < 200; ++k) {
+      a.step();
+      b.step();
+      for (std::size_t s = 0; s < ca.slots; ++s) {
+        qmax = std::max(qmax, std::fabs(ca.q[s]));
+        dq = std::max(dq, std::fabs(ca.q[s] - cb.q[s]));
+        for (int d = 0; d < 3; ++d) dq = std::max(dq, std::fabs(ca.m[d][s] - cb.m[d][s]));
+      }
+    }
+    const Diff d = compare(a, b);
+    EXPECT_EQ(d.flag_mismatch, 0u);
+    EXPECT_LT(d.mass, 1e-12);
+    EXPECT_LT(d.population, 1e-12);
+    EXPECT_GT(qmax, 0.01) << "covered cells must have been updated with the solid term";
+    EXPECT_LT(dq, 1e-12) << "the particles' momentum exchange outputs";
+  }
+}
