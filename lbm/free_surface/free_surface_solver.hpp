@@ -65,6 +65,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <functional>
 #include <stdexcept>
 #include <type_traits>
@@ -224,6 +225,10 @@ class FreeSurfaceSolver {
   template <class Col>
   void kernel(const Col& col);
   void rebuild_spans();
+  // The offset of the first interface cell of span sp from k on, or the span's length.
+  std::size_t next_interface(std::size_t sp, std::size_t k) const {
+    return fs::find_flag(flags_.data() + spans_[sp].start, k, spans_[sp].length, fs::kInterface, true);
+  }
   std::size_t resolve(std::size_t n) const {
     if (geo_.wall(n) != Geometry::kPeriodic) return n;
     const auto c = grid().coords(n);
@@ -254,17 +259,19 @@ class FreeSurfaceSolver {
   std::vector<std::uint8_t> near_wall_;   // 1 where a link may end in a wall (static; see setup)
   std::vector<Span> spans_;
   std::size_t spans_rows_ = 0, active_cells_ = 0;
-  struct PeriodicPair {
-    std::size_t ghost, image;
-    std::uint32_t pulled;  // bit i: population i of the ghost is pulled by an interior cell
+  // Periodic ghosts in blocks of consecutive ghosts with consecutive images along x and the same
+  // pulled populations; runs of blocks by the (y,z) row of their images.
+  struct PeriodicBlock {
+    std::size_t ghost, image, length;
+    std::uint32_t pulled;  // bit i: population i of the ghosts is pulled by an interior cell
   };
-  std::vector<PeriodicPair> periodic_pairs_;  // by image row
+  std::vector<PeriodicBlock> periodic_blocks_;  // by image row
   struct PeriodicRun {
-    std::size_t begin, end, row;
+    std::size_t begin, end, row;  // blocks [begin, end)
     bool was_active;
   };
   std::vector<PeriodicRun> periodic_runs_;
-  std::vector<std::vector<PeriodicPair>> tl_copy_;  // per thread: this exchange's liquid ghosts
+  std::size_t periodic_ghosts_ = 0;
   std::vector<std::size_t> to_fill_, to_empty_, created_;
   std::vector<Excess> excess_;
   std::vector<std::vector<std::size_t>> tl_fill_, tl_empty_;
@@ -301,6 +308,7 @@ void FreeSurfaceSolver<T, Relax>::setup() {
   rho_.assign(g.cells(), T(p_.rho_gas));
   for (auto& u : u_) u.assign(g.cells(), T(0));
   row_active_.assign(g.sy * g.sz, 0);
+  std::vector<PeriodicBlock> pairs;  // one per ghost, merged into blocks below
   for (int z = 0; z <= g.nz + 1; ++z)
     for (int y = 0; y <= g.ny + 1; ++y)
       for (int x = 0; x <= g.nx + 1; ++x) {
@@ -321,24 +329,27 @@ void FreeSurfaceSolver<T, Relax>::setup() {
             }
             if (in) pulled |= std::uint32_t(1) << i;
           }
-          periodic_pairs_.push_back({c, geo_.periodic_image(x, y, z), pulled});
+          pairs.push_back({c, geo_.periodic_image(x, y, z), 1, pulled});
         }
       }
   auto image_row = [&](std::size_t cell) { return cell / g.sx; };  // = z * sy + y
-  std::sort(periodic_pairs_.begin(), periodic_pairs_.end(), [&](const auto& a, const auto& b) {
+  std::sort(pairs.begin(), pairs.end(), [&](const auto& a, const auto& b) {
     return image_row(a.image) != image_row(b.image) ? image_row(a.image) < image_row(b.image) : a.ghost < b.ghost;
   });
-  for (std::size_t k = 0; k < periodic_pairs_.size();) {
-    std::size_t e = k;
-    while (e < periodic_pairs_.size() && image_row(periodic_pairs_[e].image) == image_row(periodic_pairs_[k].image)) ++e;
-    periodic_runs_.push_back({k, e, image_row(periodic_pairs_[k].image), true});
-    k = e;
+  periodic_ghosts_ = pairs.size();
+  for (std::size_t k = 0; k < pairs.size();) {
+    const std::size_t first = periodic_blocks_.size(), row = image_row(pairs[k].image);
+    for (; k < pairs.size() && image_row(pairs[k].image) == row; ++k) {
+      PeriodicBlock* b = periodic_blocks_.size() > first ? &periodic_blocks_.back() : nullptr;
+      if (b && pairs[k].ghost == b->ghost + b->length && pairs[k].image == b->image + b->length && pairs[k].pulled == b->pulled) ++b->length;
+      else periodic_blocks_.push_back(pairs[k]);
+    }
+    periodic_runs_.push_back({first, periodic_blocks_.size(), row, true});
   }
   if (p_.model == CollisionModel::bgk) collision_ = BGK{};
   else collision_ = TRT{p_.magic};
   tl_fill_.resize(omp_get_max_threads());
   tl_empty_.resize(omp_get_max_threads());
-  tl_copy_.resize(omp_get_max_threads());
   static_spans_ = geo_.fluid_spans();
   // Cells none of whose links can end in a wall (walls are static; a periodic ghost is a wall only
   // if its image is): their liquid runs take the kernel's bulk path, without per-link flag tests.
@@ -422,32 +433,29 @@ void FreeSurfaceSolver<T, Relax>::step() {
 template <class T, class Relax>
 void FreeSurfaceSolver<T, Relax>::periodic_exchange() {
   // Ghosts are grouped by the (y,z) row of their image: only rows that hold liquid now, or held it
-  // at the previous exchange (so that their ghosts learn they became gas), are copied. Each
-  // thread copies the populations of the liquid ghosts its rows hold, one array at a time.
+  // at the previous exchange (so that their ghosts learn they became gas), are copied, a block of
+  // consecutive ghosts at a time; the populations over the stretch of the block from its first to
+  // its last liquid/interface image (gas ghosts in between receive stale values that nothing reads).
   const std::size_t nruns = periodic_runs_.size();
-#pragma omp parallel if (periodic_pairs_.size() > 16384)
-  {
-    auto& copy = tl_copy_[omp_get_thread_num()];
-    copy.clear();
-#pragma omp for schedule(static)
-    for (std::size_t r = 0; r < nruns; ++r) {
-      auto& run = periodic_runs_[r];
-      const bool active = row_active_[run.row] != 0;
-      if (!active && !run.was_active) continue;
-      run.was_active = active;
-      for (std::size_t k = run.begin; k < run.end; ++k) {
-        const PeriodicPair& pr = periodic_pairs_[k];
-        const std::uint8_t fl = flags_[pr.image] & fs::kTypeMask;
-        flags_[pr.ghost] = fl;
-        fill_[pr.ghost] = fill_[pr.image];
-        if (fl & (fs::kLiquid | fs::kInterface)) copy.push_back(pr);
-      }
-    }
-    // the populations the interior pulls from the ghosts (5 of 19 on a face)
-    for (int i = 1; i < d3q19::Q; ++i) {
-      T* f = f_[i];
-      for (const PeriodicPair& pr : copy)
-        if (pr.pulled >> i & 1) f[pr.ghost] = f[pr.image];
+#pragma omp parallel for schedule(static) if (periodic_ghosts_ > 16384)
+  for (std::size_t r = 0; r < nruns; ++r) {
+    PeriodicRun& run = periodic_runs_[r];
+    const bool active = row_active_[run.row] != 0;
+    if (!active && !run.was_active) continue;
+    run.was_active = active;
+    for (std::size_t k = run.begin; k < run.end; ++k) {
+      const PeriodicBlock& b = periodic_blocks_[k];
+      std::uint8_t* fg = flags_.data() + b.ghost;
+      const std::uint8_t* fi = flags_.data() + b.image;
+      for (std::size_t q = 0; q < b.length; ++q) fg[q] = fi[q] & fs::kTypeMask;
+      std::memcpy(fill_.data() + b.ghost, fill_.data() + b.image, b.length * sizeof(double));
+      constexpr std::uint8_t held = fs::kLiquid | fs::kInterface;
+      std::size_t lo = 0, hi = b.length;
+      while (lo < hi && !(fg[lo] & held)) ++lo;
+      while (hi > lo && !(fg[hi - 1] & held)) --hi;
+      if (lo == hi) continue;
+      for (int i = 1; i < d3q19::Q; ++i)
+        if (b.pulled >> i & 1) std::memcpy(f_[i] + b.ghost + lo, f_[i] + b.image + lo, (hi - lo) * sizeof(T));
     }
   }
 }
@@ -480,7 +488,11 @@ void FreeSurfaceSolver<T, Relax>::kernel(const Col& col) {
   const bool use_normal = p_.reconstruction == fs::Reconstruction::gas_and_normal;
   const bool datum = p_.surface_at_fill && (p_.gravity[0] != 0.0 || p_.gravity[1] != 0.0 || p_.gravity[2] != 0.0);
   const T grav[3] = {T(p_.gravity[0]), T(p_.gravity[1]), T(p_.gravity[2])};
-  const T rhoG = T(p_.rho_gas);
+  // gas density at the midpoint of link i of a cell whose surface lies at x_s:
+  // rho_G (1 + 3 g.(x - x_s)) + rg_link[i], rg_link[i] = rho_G (1 - 1.5 c_i.g) (without the datum: rho_G)
+  double rg_link[Q];
+  for (int i = 0; i < Q; ++i)
+    rg_link[i] = p_.rho_gas * (datum ? 1.0 - 1.5 * (c[i][0] * p_.gravity[0] + c[i][1] * p_.gravity[1] + c[i][2] * p_.gravity[2]) : 1.0);
   psm::SolidCoverage* cov = coverage_;
   const bool nt_weighting = cov && cov->weighting == psm::Weighting::noble_torczynski;
   const bool stream = register_store_mode(g, g_, true) == Store::stream;  // outputs aligned alike
@@ -650,12 +662,12 @@ void FreeSurfaceSolver<T, Relax>::kernel(const Col& col) {
           if (normal_rule || (datum && !self_liquid)) normal(cell, nrm);
           const double ex = fill[cell];
           // hydrostatic gas density at link midpoints: rho_G (1 + 3 g.(-c_i/2 - n (eps - 1/2)))
-          double gs = 0.0;  // 3 g.(x - x_s)
+          double gs = 0.0;  // rho_G 3 g.(x - x_s)
           if (datum && !self_liquid) {
             const double nn = std::sqrt(nrm[0] * nrm[0] + nrm[1] * nrm[1] + nrm[2] * nrm[2]);
             const double e = std::clamp(ex, 0.0, 1.0) - 0.5;
             if (nn > 1e-9)
-              for (int d = 0; d < 3; ++d) gs -= 3.0 * p_.gravity[d] * nrm[d] / nn * e;
+              for (int d = 0; d < 3; ++d) gs -= 3.0 * p_.rho_gas * p_.gravity[d] * nrm[d] / nn * e;
           }
           for (int i = 1; i < Q; ++i) {
             const std::size_t nb = cell - off[i];
@@ -664,9 +676,7 @@ void FreeSurfaceSolver<T, Relax>::kernel(const Col& col) {
             // (1b) f_i = f_i^eq(rho_G,u) + f_ibar^eq(rho_G,u) - f_ibar, in shifted form
             auto reconstruct = [&] {
               const T cu = T(c[i][0]) * uo[0] + T(c[i][1]) * uo[1] + T(c[i][2]) * uo[2];
-              const T rg = datum ? T(p_.rho_gas * (1.0 + gs - 1.5 * (c[i][0] * p_.gravity[0] + c[i][1] * p_.gravity[1] +
-                                                                    c[i][2] * p_.gravity[2])))
-                                 : rhoG;
+              const T rg = T(gs + rg_link[i]);
               return T(2 * w[i]) * (rg * (T(1) + T(4.5) * cu * cu - usq) - T(1)) - fo;
             };
             if (fn & fs::kWall) {
@@ -736,7 +746,7 @@ void FreeSurfaceSolver<T, Relax>::mark_conversions() {
     for (int i = 0; i < Q; ++i) off[i] = g.offset(c[i][0], c[i][1], c[i][2]);
 #pragma omp for schedule(dynamic, 16)
     for (std::size_t sp = 0; sp < nspans; ++sp)
-      for (std::uint32_t k = 0; k < spans_[sp].length; ++k) {
+      for (std::size_t k = next_interface(sp, 0); k < spans_[sp].length; k = next_interface(sp, k + 1)) {
         const std::size_t cell = spans_[sp].start + k;
         if (flags_[cell] != fs::kInterface) continue;
         const double rho = double(rho_[cell]), m = mass_[cell];
@@ -879,12 +889,13 @@ void FreeSurfaceSolver<T, Relax>::finish_step() {
     std::size_t ni = 0;
 #pragma omp parallel for reduction(+ : ni) schedule(static) if (active_cells_ > 65536)
     for (std::size_t sp = 0; sp < nspans; ++sp)
-      for (std::uint32_t k = 0; k < spans_[sp].length; ++k) ni += flags_[spans_[sp].start + k] == fs::kInterface;
+      for (std::size_t k = next_interface(sp, 0); k < spans_[sp].length; k = next_interface(sp, k + 1))
+        ni += flags_[spans_[sp].start + k] == fs::kInterface;
     if (ni > 0) { share = pool_ / double(ni); pool_ -= share * double(ni); }
   }
 #pragma omp parallel for schedule(static) if (active_cells_ > 65536)
   for (std::size_t sp = 0; sp < nspans; ++sp)
-    for (std::uint32_t k = 0; k < spans_[sp].length; ++k) {
+    for (std::size_t k = next_interface(sp, 0); k < spans_[sp].length; k = next_interface(sp, k + 1)) {
       const std::size_t cell = spans_[sp].start + k;
       if (flags_[cell] != fs::kInterface) continue;
       mass_[cell] += share;
@@ -903,16 +914,16 @@ void FreeSurfaceSolver<T, Relax>::rebuild_spans() {
       auto& ra = row_active_[std::size_t(z) * g.sy + y];
       if (!ra) continue;
       ++spans_rows_;
-      const std::size_t row = g.index(0, y, z);
+      const std::size_t row = g.index(0, y, z), end = std::size_t(g.nx) + 1;
+      const std::uint8_t* fl = flags_.data() + row;
+      constexpr std::uint8_t held = fs::kLiquid | fs::kInterface;
       bool any = false;
-      int x = 1;
-      while (x <= g.nx) {
-        while (x <= g.nx && !(flags_[row + x] & (fs::kLiquid | fs::kInterface))) ++x;
-        const int start = x;
-        while (x <= g.nx && (flags_[row + x] & (fs::kLiquid | fs::kInterface))) ++x;
+      for (std::size_t x = 1; x < end;) {
+        const std::size_t start = fs::find_flag(fl, x, end, held, true);
+        x = fs::find_flag(fl, start, end, held, false);
         if (x > start) {
-          spans_.push_back({row + std::size_t(start), std::uint32_t(x - start)});
-          active_cells_ += std::size_t(x - start);
+          spans_.push_back({row + start, std::uint32_t(x - start)});
+          active_cells_ += x - start;
           any = true;
         }
       }

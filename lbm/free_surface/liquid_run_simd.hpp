@@ -3,11 +3,19 @@
 // free_surface_solver.hpp, step 1 for liquid cells none of whose links can end in a wall).
 // The same update as the solver's scalar liquid run, on simd::Vec<T>::width consecutive cells at
 // once: pull streaming, the mass exchange dm = sum_i f_i(x - c_i) - f_ibar(x) (Koerner eq. 7-9, a
-// liquid cell exchanges in full with every non-gas neighbour; no liquid cell touches gas) summed
-// link by link in double, then moments, Guo-forced equilibrium with gravity, the relaxation
+// liquid cell exchanges in full with every non-gas neighbour; no liquid cell touches gas), then
+// moments, Guo-forced equilibrium with gravity, the relaxation
 // provider's rate and the BGK/TRT collision (lbm/collision.hpp), and the stores of the populations,
 // rho and u. Only for providers with a register form (lbm/relaxation.hpp, has_register_form).
 // Liquid cells next to walls take the same update with the walls' links bounced back, lane by lane.
+// The mass exchange of a liquid cell is the change of its density: the sum over its non-wall links
+// of f_i(x - c_i) - f_ibar(x) equals drho(t+1) - drho(t), drho(t) = sum_i f_i(x) of its outgoing
+// (post-collision) populations, which is the density it had at step t (BGK, TRT, Guo forcing and the
+// PSM collision conserve mass; bounced-back links add f_ibar(x) to both sides). With double
+// populations the kernel so takes dm = drho - (rho(t) - 1) from the stored density, instead of
+// reading the cell's 18 outgoing populations a second time (as many loads again as the pull, on rows
+// that are often not in cache); with float populations dm stays summed link by link in double,
+// exact in the populations, so that the mass is conserved to double precision whatever the storage.
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
@@ -58,25 +66,27 @@ template <bool walls, bool stream, bool covered, class T, class Col, class Relax
   using namespace d3q19;
   using V = simd::Vec<T>;
   constexpr int W = V::width;
+  constexpr bool dm_from_density = std::is_same_v<T, double>;  // see above
   V s[Q], seq[Q], j[3], u[3], F[3], drho;
   simd::WideSum<T> dm;
   s[0] = V::load(in[0] + cell);
   for_q<Q>([&](auto i) __attribute__((always_inline)) {
     if constexpr (i > 0) {
       const V fin = V::load(in[i] + (cell - off[i]));
-      const V fo = V::load(in[opp[i]] + cell);
       if constexpr (walls) {
+        const V fo = V::load(in[opp[i]] + cell);
         const V open = simd::lanes_without<T>(flags + (cell - off[i]), wall_bit);  // 1: non-wall source, 0: wall
         s[i] = select(open, fin, fo);
-        dm.add_difference(if_positive(open, fin), if_positive(open, fo));
+        if constexpr (!dm_from_density) dm.add_difference(if_positive(open, fin), if_positive(open, fo));
       } else {
         s[i] = fin;
-        dm.add_difference(fin, fo);
+        if constexpr (!dm_from_density) dm.add_difference(fin, V::load(in[opp[i]] + cell));
       }
     }
   });
-  dm.add_to(mass + cell, n);
   moments(s, drho, j);
+  if constexpr (dm_from_density) dm.add_difference(drho, V::load(rho_out + cell) - V(1));
+  dm.add_to(mass + cell, n);
   const V rho = V(1) + drho;
   for (int d = 0; d < 3; ++d) F[d] = rho * V(grav[d]);
   const V inv_rho = V(1) / rho;
