@@ -566,9 +566,20 @@ void FreeSurfaceSolver<T, Relax>::kernel(const Col& col) {
     // register up to the alignment of the outputs, whole registers with streaming stores, a partial
     // tail; a register with a cell next to a wall takes the form with the wall tests. The source
     // rows of the span kAhead on are prefetched, one line per array and register (as in the plain
-    // core, lbm/stream_collide_simd.hpp).
+    // core, lbm/stream_collide_simd.hpp), with its density, velocity and mass.
     const T* rpf[Q];
-    std::size_t pf_len = 0;
+    std::size_t pf_len = 0, pf_start = 0;
+    // The end cells of span a, interface cells as a rule: the lines of their outgoing populations,
+    // which no liquid neighbour's register loads, and of their fields.
+    auto prefetch_span_ends = [&](std::size_t a) __attribute__((always_inline)) {
+      const std::size_t first = spans_[a].start, last = first + spans_[a].length - 1;
+      for_q<Q>([&](auto i) __attribute__((always_inline)) { __builtin_prefetch(in[i] + last, 0, 3); });
+      if (last - first >= W) for_q<Q>([&](auto i) __attribute__((always_inline)) { __builtin_prefetch(in[i] + first, 0, 3); });
+      __builtin_prefetch(mass + last, 1, 3);
+      __builtin_prefetch(fill + last, 0, 3);
+      __builtin_prefetch(rho_p + last, 1, 3);
+      for (int d = 0; d < 3; ++d) __builtin_prefetch(u_p[d] + last, 1, 3);
+    };
     // n cells from q in one register: with the wall tests if one of them is next to a wall;
     // covered: the PSM collision with the slots of cs.
     auto register_cells = [&](std::size_t q, std::size_t n, auto streamed, auto covered,
@@ -590,7 +601,13 @@ void FreeSurfaceSolver<T, Relax>::kernel(const Col& col) {
         q += head;
       }
       for (; q + W <= e; q += W) {
-        if (q - base < pf_len) for_q<Q>([&](auto i) __attribute__((always_inline)) { __builtin_prefetch(rpf[i] + (q - base), 0, 3); });
+        if (q - base < pf_len) {
+          for_q<Q>([&](auto i) __attribute__((always_inline)) { __builtin_prefetch(rpf[i] + (q - base), 0, 3); });
+          const std::size_t pq = pf_start + (q - base);
+          __builtin_prefetch(mass + pq, 1, 3);
+          __builtin_prefetch(rho_p + pq, 1, 3);
+          for (int d = 0; d < 3; ++d) __builtin_prefetch(u_p[d] + pq, 1, 3);
+        }
         if (stream) register_cells(q, W, std::true_type{}, plain, nullptr);
         else register_cells(q, W, std::false_type{}, plain, nullptr);
       }
@@ -599,10 +616,12 @@ void FreeSurfaceSolver<T, Relax>::kernel(const Col& col) {
 #pragma omp for schedule(dynamic, 16)
     for (std::size_t sp = 0; sp < nspans; ++sp) {
       const std::size_t base = spans_[sp].start, len = spans_[sp].length;
+      const std::size_t a = sp + kAhead < nspans ? sp + kAhead : sp;
+      prefetch_span_ends(a);
       if constexpr (has_register_form<Relax>::value) {
-        const std::size_t a = sp + kAhead < nspans ? sp + kAhead : sp;
         for (int i = 0; i < Q; ++i) rpf[i] = in[i] + (std::ptrdiff_t(spans_[a].start) - off[i]);
         pf_len = spans_[a].length;
+        pf_start = spans_[a].start;
       }
       std::size_t k = 0;
       while (k < len) {
