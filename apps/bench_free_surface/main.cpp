@@ -1,9 +1,12 @@
 // bench_free_surface: the free-surface dam break (Martin & Moyce set-up, TRT, real water viscosity
 // with Smagorinsky, double) against the plain fluid core on the same box, and the cost of gas:
-// the same dam break in a box with twice the gas volume (tank made taller). Prints, asserts nothing.
+// the same dam break in a box with twice the gas volume (tank made taller); then a sheet of liquid
+// on a 35-degree bed (periodic along and across the slope), the geometry of the slope-impact flow:
+// long rows of liquid under one interface layer. Prints, asserts nothing.
 //   bench_free_surface [cells_per_a=48] [span=16] [steps=100] [repeats=3]
 // MLUPS are quoted over liquid+interface cells (the work done) and over all cells of the box.
-// The load average is printed: on a shared machine compare ratios of one run.
+// The solvers compared are timed in alternating chunks and each ratio is the median of the chunk
+// ratios, so that the noise of a shared machine hits both sides alike.
 #include <omp.h>
 
 #include <algorithm>
@@ -78,7 +81,7 @@ double time_steps(Solver& s, int steps, double& active) {
   double act = 0;
   for (int k = 0; k < steps; ++k) {
     s.step();
-    act += double(s.active_cells());
+    if constexpr (requires { s.active_cells(); }) act += double(s.active_cells());
   }
   active = act / steps;
   return std::chrono::duration<double>(clk::now() - t0).count() / steps;
@@ -86,27 +89,63 @@ double time_steps(Solver& s, int steps, double& active) {
 
 // The plain core on the same box, all cells fluid at hydrostatic rest: with a constant tau (its
 // specialised kernel), or with the free surface's Smagorinsky LES (the same relaxation provider).
-double time_plain(const Box& b, int steps, int repeats, bool les) {
+std::unique_ptr<FluidSolver<double>> make_plain(const Box& b, bool les, const std::array<double, 3>& gravity,
+                                                const std::array<bool, 3>& periodic) {
   FluidParams p;
   p.tau = les ? b.tau : std::max(b.tau, 0.51);
-  p.gravity = {0.0, 0.0, -b.g};
+  p.gravity = gravity;
   if (les) {
     p.rheology.smagorinsky = true;
     p.rheology.smagorinsky_constant = 0.17;
   }
-  FluidSolver<double> s(Geometry(Grid(b.nx, b.ny, b.nz), {false, true, false}, {0, 1, 2, 2, 2, 3}), p);
-  s.initialize([&](int, int, int z, double& rho, std::array<double, 3>& u) {
-    rho = 1.0 + 3.0 * b.g * (b.nz - (z - 0.5));
+  auto s = std::make_unique<FluidSolver<double>>(Geometry(Grid(b.nx, b.ny, b.nz), periodic, {0, 1, 2, 2, 2, 3}), p);
+  const double gz = gravity[2];
+  s->initialize([&](int, int, int z, double& rho, std::array<double, 3>& u) {
+    rho = 1.0 - 3.0 * gz * (b.nz - (z - 0.5));
     u = {0.0, 0.0, 0.0};
   });
-  for (int k = 0; k < 5; ++k) s.step();
-  std::vector<double> t;
-  for (int r = 0; r < repeats; ++r) {
-    const auto t0 = clk::now();
-    for (int k = 0; k < steps; ++k) s.step();
-    t.push_back(std::chrono::duration<double>(clk::now() - t0).count() / steps);
+  for (int k = 0; k < 5; ++k) s->step();
+  return s;
+}
+
+// Per-cell cost ratio of a against b from chunk times: median over chunks of (ta/na)/(tb/nb).
+double median_ratio(const std::vector<double>& ta, double na, const std::vector<double>& tb, double nb) {
+  std::vector<double> r;
+  for (std::size_t k = 0; k < ta.size(); ++k) r.push_back((ta[k] / na) / (tb[k] / nb));
+  return median(r);
+}
+
+// A sheet of depth h cells on a bed inclined at 35 degrees (gravity tilted in x-z), periodic along
+// x and y, constant tau: the free surface against the plain core on the same box, per cell.
+void sheet(int N, int span, int steps, int repeats) {
+  const double a = 0.05715, dx = a / N;
+  const UnitConverter uc = UnitConverter::from_lattice_velocity(dx, 2.0, 0.1, 1000.0);
+  const double g = uc.acceleration_to_lattice(9.81), th = 35.0 * 3.14159265358979 / 180.0;
+  const int h = N / 4;
+  const Box b{N, 5 * N, span, h + 8, g, 0.51};
+  const std::array<double, 3> grav{g * std::sin(th), 0.0, -g * std::cos(th)};
+  FreeSurfaceParams p;
+  p.gravity = grav;
+  p.tau = b.tau;
+  FsConstant s(Geometry(Grid(b.nx, b.ny, b.nz), {true, true, false}, {0, 1, 2, 2, 2, 3}), p, ConstantOmega<double>{1.0 / p.tau});
+  s.initialize([&](int, int, int z, double& f, double& rho, std::array<double, 3>& u) {
+    f = z <= h ? 1.0 : 0.0;
+    rho = 1.0 - 3.0 * grav[2] * std::max(0.0, h - (z - 0.5));
+    u = {0.0, 0.0, 0.0};
+  });
+  auto plain = make_plain(b, false, grav, {true, true, false});
+  for (int k = 0; k < 2 * N; ++k) s.step();
+  std::vector<double> tf, tp;
+  double act = 0;
+  for (int rep = 0; rep < 2 * repeats + 1; ++rep) {
+    tf.push_back(time_steps(s, steps, act));
+    double dummy = 0;
+    tp.push_back(time_steps(*plain, steps, dummy));
   }
-  return median(t);
+  const double cells = double(b.nx) * b.ny * b.nz;
+  std::printf("sheet on a 35-degree bed, %d x %d x %d, depth %d cells (rows of %d liquid cells):\n", b.nx, b.ny, b.nz, h, b.nx);
+  std::printf("  free surface %.3f ms/step over %.0f liquid+interface cells, plain core %.3f ms/step over %.0f cells: %.2f x the plain core per cell\n",
+              median(tf) * 1e3, act, median(tp) * 1e3, cells, median_ratio(tf, act, tp, cells));
 }
 
 }  // namespace
@@ -125,39 +164,37 @@ int main(int argc, char** argv) {
               span, omp_get_max_threads(), base.tau - 0.5);
   std::printf("box %d x %d x %d = %.2f M cells; tall box %d x %d x %d = %.2f M cells\n", base.nx, base.ny, base.nz,
               double(base.nx) * base.ny * base.nz / 1e6, tall.nx, tall.ny, tall.nz, double(tall.nx) * tall.ny * tall.nz / 1e6);
-  // Both boxes evolve identically (the extra gas is above the splash); they are timed in alternating
-  // chunks so that machine noise hits both alike, and the ratio is the median of the chunk ratios.
+  // Both boxes evolve identically (the extra gas is above the splash). All solvers are timed in
+  // alternating chunks (the LES plain core, ~7x slower, on a tenth of the steps).
   auto sb = make_dam_break(base), st = make_dam_break(tall);
-  for (int k = 0; k < warm; ++k) { sb->step(); st->step(); }
-  std::vector<double> r_base, r_tall, ratio;
-  double ab = 0, at = 0;
+  auto sc = make_dam_break<FsConstant>(base);
+  for (int k = 0; k < warm; ++k) { sb->step(); st->step(); sc->step(); }
+  auto pc = make_plain(base, false, {0.0, 0.0, -base.g}, {false, true, false});
+  auto pl = make_plain(base, true, {0.0, 0.0, -base.g}, {false, true, false});
+  std::vector<double> r_base, r_tall, r_const, r_plain, r_les;
+  double ab = 0, at = 0, ac = 0, dummy = 0;
   for (int rep = 0; rep < 2 * repeats + 1; ++rep) {
     r_base.push_back(time_steps(*sb, steps, ab));
     r_tall.push_back(time_steps(*st, steps, at));
-    ratio.push_back(r_tall.back() / r_base.back());
+    r_const.push_back(time_steps(*sc, steps, ac));
+    r_plain.push_back(time_steps(*pc, steps, dummy));
+    r_les.push_back(time_steps(*pl, std::max(1, steps / 10), dummy));
   }
-  const double tb = median(r_base), tt = median(r_tall);
-  struct { double active, cells; } fb{ab, double(base.nx) * base.ny * base.nz};
-  const double tp = time_plain(base, steps, repeats, false), tl = time_plain(base, steps, repeats, true);
-  // the free surface with the plain reference's constant tau, from the same warm start
-  auto sc = make_dam_break<FsConstant>(base);
-  for (int k = 0; k < warm; ++k) sc->step();
-  std::vector<double> r_const;
-  double ac = 0;
-  for (int rep = 0; rep < repeats; ++rep) r_const.push_back(time_steps(*sc, steps, ac));
-  const double tc = median(r_const);
+  const double tb = median(r_base), tt = median(r_tall), tc = median(r_const), tp = median(r_plain), tl = median(r_les);
+  const double cells = double(base.nx) * base.ny * base.nz;
   std::printf("free surface (dam break):  %.3f ms/step, %.0f liquid+interface cells: %.1f MLUPS over active cells, %.1f MLUPS over all cells\n",
-              tb * 1e3, fb.active, fb.active / tb / 1e6, fb.cells / tb / 1e6);
-  std::printf("plain fluid core, same box (all cells fluid), constant tau: %.3f ms/step: %.1f MLUPS\n", tp * 1e3, fb.cells / tp / 1e6);
-  std::printf("plain fluid core, same box, same Smagorinsky LES:     %.3f ms/step: %.1f MLUPS\n", tl * 1e3, fb.cells / tl / 1e6);
+              tb * 1e3, ab, ab / tb / 1e6, cells / tb / 1e6);
+  std::printf("plain fluid core, same box (all cells fluid), constant tau: %.3f ms/step: %.1f MLUPS\n", tp * 1e3, cells / tp / 1e6);
+  std::printf("plain fluid core, same box, same Smagorinsky LES:     %.3f ms/step: %.1f MLUPS\n", tl * 1e3, cells / tl / 1e6);
   std::printf("free surface per active cell vs plain core per cell: %.2f x the cost (constant tau), %.2f x (same LES)\n",
-              (tb / fb.active) / (tp / fb.cells), (tb / fb.active) / (tl / fb.cells));
+              median_ratio(r_base, ab, r_plain, cells), median_ratio(r_base, ab, r_les, cells));
   std::printf("free surface with the same constant tau: %.3f ms/step, %.0f active cells: %.2f x the plain core per cell\n",
-              tc * 1e3, ac, (tc / ac) / (tp / fb.cells));
+              tc * 1e3, ac, median_ratio(r_const, ac, r_plain, cells));
   std::printf("doubled gas volume: %.3f ms/step (%.0f active cells) vs %.3f ms/step (%.0f): median chunk ratio %.3f (limit 1.15)\n",
-              tt * 1e3, at, tb * 1e3, ab, median(ratio));
+              tt * 1e3, at, tb * 1e3, ab, median_ratio(r_tall, 1.0, r_base, 1.0));
   std::printf("  chunk ratios:");
-  for (double r : ratio) std::printf(" %.3f", r);
+  for (std::size_t k = 0; k < r_tall.size(); ++k) std::printf(" %.3f", r_tall[k] / r_base[k]);
   std::printf("\n");
+  sheet(N, span, steps, repeats);
   print_load("after");
 }

@@ -14,7 +14,10 @@
 //                                  (1a) mass exchange over every link (Koerner eq. 7-9):
 //                                       liquid-liquid / liquid-interface: dm = f_i(x-c_i) - f_ibar(x),
 //                                       interface-interface: the same times (eps_x + eps_n)/2,
-//                                       gas and wall links: 0;
+//                                       gas and wall links: 0; a liquid cell's mass is its density
+//                                       (m = rho), whose change is the sum of its exchanges (the
+//                                       collision conserves mass): with double populations only
+//                                       interface cells hold an m (liquid_run_simd.hpp);
 //                                  (1b) gas-side reconstruction (Koerner eq. 10):
 //                                       f_i(x) = f_i^eq(rho_G,u) + f_ibar^eq(rho_G,u) - f_ibar(x),
 //                                       for links from gas, and optionally for links arriving
@@ -44,7 +47,8 @@
 //                                  hold any) are rebuilt: rows of pure gas are never visited.
 //
 // Total mass = sum over liquid+interface cells of m, plus the pool: conserved to round-off, because
-// every link's exchange is computed antisymmetrically and every conversion moves mass, never makes it.
+// every link's exchange is computed antisymmetrically (a liquid cell's density change is its links'
+// sum) and every conversion moves mass, never makes it.
 // Partially saturated cells (DESIGN 7.1; lbm/psm/psm_kernel.hpp), when a coverage is attached: the
 // owner (coupling/) fills it over the static fluid spans (fluid_spans()) before each step. Covered
 // liquid and interface cells take the general path of the kernel with the PSM collision
@@ -76,6 +80,7 @@
 #include "lbm/d3q19.hpp"
 #include "lbm/equilibrium.hpp"
 #include "lbm/free_surface/cell_flags.hpp"
+#include "lbm/free_surface/interface_run_simd.hpp"
 #include "lbm/free_surface/liquid_run_simd.hpp"
 #include "lbm/geometry.hpp"
 #include "lbm/populations.hpp"
@@ -147,7 +152,10 @@ class FreeSurfaceSolver {
 
   std::uint8_t flag(std::size_t cell) const { return flags_[cell]; }
   double fill(std::size_t cell) const { return fill_[cell]; }
-  double mass(std::size_t cell) const { return mass_[cell]; }
+  // m = rho for liquid cells with double populations (liquid_run_simd.hpp), else the held mass
+  double mass(std::size_t cell) const {
+    return (!fs::liquid_holds_mass<T> && (flags_[cell] & fs::kLiquid)) ? double(rho_[cell]) : mass_[cell];
+  }
   double density(std::size_t cell) const { return double(rho_[cell]); }
   std::array<double, 3> velocity(std::size_t cell) const {
     return {double(u_[0][cell]), double(u_[1][cell]), double(u_[2][cell])};
@@ -203,7 +211,7 @@ class FreeSurfaceSolver {
     if (!((a | b) & fs::kLiquid)) return (a == fs::kInterface && b == fs::kInterface) ? 0.5 * (fill_[cell] + fill_[nb]) : 0.0;
     return ((a & (fs::kLiquid | fs::kInterface)) && (b & (fs::kLiquid | fs::kInterface))) ? 1.0 : 0.0;
   }
-  double cell_mass(std::size_t cell) const { return mass_[cell]; }
+  double cell_mass(std::size_t cell) const { return mass(cell); }
   bool holds_fluid(std::size_t cell) const { return (flags_[cell] & (fs::kLiquid | fs::kInterface)) != 0; }
   double fluid_share(std::size_t cell) const {
     const std::uint8_t a = flags_[cell] & fs::kTypeMask;
@@ -530,22 +538,22 @@ void FreeSurfaceSolver<T, Relax>::kernel(const Col& col) {
       for (std::size_t q = 0; q < n; ++q) {
         const std::size_t cell = c0 + q;
         T s[Q], seq[Q], j[3], u[3], F[3], drho;
-        double dm = 0.0;
+        double dm = 0.0;  // (1a) full exchange; double: m = rho (liquid_run_simd.hpp)
         s[0] = in[0][cell];
 #pragma GCC unroll 18
         for (int i = 1; i < Q; ++i) {
-          const T fo = in[opp[i]][cell];
           const T fin = in[i][cell - off[i]];
           if constexpr (decltype(walls)::value) {
             const bool wall = (flags[cell - off[i]] & fs::kWall) != 0;  // half-way bounce-back
+            const T fo = in[opp[i]][cell];
             s[i] = wall ? fo : fin;
-            dm += wall ? 0.0 : double(fin) - double(fo);  // (1a) full exchange
+            if constexpr (fs::liquid_holds_mass<T>) dm += wall ? 0.0 : double(fin) - double(fo);
           } else {
             s[i] = fin;
-            dm += double(fin) - double(fo);
+            if constexpr (fs::liquid_holds_mass<T>) dm += double(fin) - double(in[opp[i]][cell]);
           }
         }
-        mass_[cell] += dm;
+        if constexpr (fs::liquid_holds_mass<T>) mass_[cell] += dm;
         moments(s, drho, j);
         const T rho = T(1) + drho;
         F[0] = rho * grav[0]; F[1] = rho * grav[1]; F[2] = rho * grav[2];
@@ -566,7 +574,7 @@ void FreeSurfaceSolver<T, Relax>::kernel(const Col& col) {
     // register up to the alignment of the outputs, whole registers with streaming stores, a partial
     // tail; a register with a cell next to a wall takes the form with the wall tests. The source
     // rows of the span kAhead on are prefetched, one line per array and register (as in the plain
-    // core, lbm/stream_collide_simd.hpp), with its density, velocity and mass.
+    // core, lbm/stream_collide_simd.hpp), with its density and velocity.
     const T* rpf[Q];
     std::size_t pf_len = 0, pf_start = 0;
     // The end cells of span a, interface cells as a rule: the lines of their outgoing populations,
@@ -592,6 +600,9 @@ void FreeSurfaceSolver<T, Relax>::kernel(const Col& col) {
       }
     };
     const std::false_type plain{};
+    // Runs of interface cells (double populations): a register at a time from this length on.
+    constexpr std::size_t kInterfaceRun = 4;
+    const std::ptrdiff_t axis[3] = {g.offset(1, 0, 0), g.offset(0, 1, 0), g.offset(0, 0, 1)};
     auto register_run = [&](std::size_t base, std::size_t k, std::size_t k1) __attribute__((always_inline)) {
       std::size_t q = base + k;
       const std::size_t e = base + k1;
@@ -604,7 +615,7 @@ void FreeSurfaceSolver<T, Relax>::kernel(const Col& col) {
         if (q - base < pf_len) {
           for_q<Q>([&](auto i) __attribute__((always_inline)) { __builtin_prefetch(rpf[i] + (q - base), 0, 3); });
           const std::size_t pq = pf_start + (q - base);
-          __builtin_prefetch(mass + pq, 1, 3);
+          if constexpr (fs::liquid_holds_mass<T>) __builtin_prefetch(mass + pq, 1, 3);
           __builtin_prefetch(rho_p + pq, 1, 3);
           for (int d = 0; d < 3; ++d) __builtin_prefetch(u_p[d] + pq, 1, 3);
         }
@@ -650,6 +661,17 @@ void FreeSurfaceSolver<T, Relax>::kernel(const Col& col) {
             done = true;
           }
           if (done) continue;
+          if constexpr (std::is_same_v<T, double>) {
+            if (k1 == k) {
+              while (k1 < len && flags[base + k1] == fs::kInterface) ++k1;
+              if (k1 - k >= kInterfaceRun) {
+                const fs::InterfaceInputs iface{flags, fill, mass, rho_p, u_p, axis, rg_link, p_.rho_gas, p_.gravity.data(), use_normal, datum};
+                for (; k < k1; k += std::min(W, k1 - k))
+                  fs::interface_register(in, out, off, base + k, int(std::min(W, k1 - k)), iface, col_t, relax_t);
+                continue;
+              }
+            }
+          }
         } else {
           while (k1 < len && flags[base + k1] == fs::kLiquid && !near_wall[base + k1]) ++k1;
           if (k1 > k) {
@@ -711,7 +733,7 @@ void FreeSurfaceSolver<T, Relax>::kernel(const Col& col) {
             }
           }
         }
-        mass_[cell] += dm;
+        if (fs::liquid_holds_mass<T> || !self_liquid) mass_[cell] += dm;
         // (1c) collision with gravity (Guo forcing), same pieces as the plain core
         moments(s, drho, j);
         const T rho = T(1) + drho;
@@ -853,11 +875,11 @@ void FreeSurfaceSolver<T, Relax>::convert_cells() {
     const auto cc = g.coords(x);
     row_active_[std::size_t(cc[2]) * g.sy + cc[1]] = 1;
   }
-  // (c) liquid neighbours of emptied cells become interface cells (keeping their mass).
+  // (c) liquid neighbours of emptied cells become interface cells (keeping their mass, rho).
   for (const std::size_t x : to_empty_)
     for (int i = 1; i < Q; ++i) {
       const std::size_t nb = resolve(x + off[i]);
-      if (flags_[nb] == fs::kLiquid) flags_[nb] = fs::kInterface;
+      if (flags_[nb] == fs::kLiquid) { mass_[nb] = mass(nb); flags_[nb] = fs::kInterface; }
     }
   // (d) the converting cells take their new type.
   for (const std::size_t x : to_fill_) { flags_[x] = fs::kLiquid; fill_[x] = 1.0; }
@@ -955,7 +977,7 @@ double FreeSurfaceSolver<T, Relax>::total_mass() const {
   double m = 0.0;
   // Fixed order: the sum does not depend on the thread count.
   for (const auto& sp : spans_)
-    for (std::uint32_t k = 0; k < sp.length; ++k) m += mass_[sp.start + k];
+    for (std::uint32_t k = 0; k < sp.length; ++k) m += mass(sp.start + k);
   return m + pool_;
 }
 

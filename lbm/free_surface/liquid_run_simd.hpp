@@ -8,14 +8,15 @@
 // provider's rate and the BGK/TRT collision (lbm/collision.hpp), and the stores of the populations,
 // rho and u. Only for providers with a register form (lbm/relaxation.hpp, has_register_form).
 // Liquid cells next to walls take the same update with the walls' links bounced back, lane by lane.
-// The mass exchange of a liquid cell is the change of its density: the sum over its non-wall links
-// of f_i(x - c_i) - f_ibar(x) equals drho(t+1) - drho(t), drho(t) = sum_i f_i(x) of its outgoing
-// (post-collision) populations, which is the density it had at step t (BGK, TRT, Guo forcing and the
-// PSM collision conserve mass; bounced-back links add f_ibar(x) to both sides). With double
-// populations the kernel so takes dm = drho - (rho(t) - 1) from the stored density, instead of
-// reading the cell's 18 outgoing populations a second time (as many loads again as the pull, on rows
-// that are often not in cache); with float populations dm stays summed link by link in double,
-// exact in the populations, so that the mass is conserved to double precision whatever the storage.
+// A liquid cell's mass is its density (Koerner et al. 2005: m = rho for full cells), and its mass
+// exchange, the sum over its non-wall links of f_i(x - c_i) - f_ibar(x), is its density change
+// drho(t+1) - drho(t): drho(t) = sum_i f_i(x) over its outgoing populations (BGK, TRT, Guo forcing
+// and the PSM collision conserve mass; bounced-back links add f_ibar(x) to both sides). So with
+// double populations the kernel keeps no separate mass for liquid cells (the solver reads rho
+// there), and reads neither the cell's outgoing populations a second time nor a mass array. With
+// float populations the stored density is rounded to ~6e-8: liquid cells then hold their mass,
+// summed link by link in double (exact in the populations), so that the mass is conserved to double
+// precision whatever the storage.
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
@@ -43,14 +44,17 @@ inline bool any_byte_set(const std::uint8_t* p, int n) {
 
 // The n <= width cells cell .. cell + n of one liquid run. Loads are whole registers (the lanes past
 // n read cells of the same or the next row, or the padding of the population block, and are
-// discarded; flags must be readable a register's width past the last cell); mass, population and
-// field stores touch the n cells only. walls: links from wall
-// cells (flags & wall_bit) are bounced back (half-way) and carry no mass. stream: the populations
+// discarded; flags must be readable a register's width past the last cell); population and field
+// stores touch the n cells only. walls: links from wall cells (flags & wall_bit) are bounced back
+// (half-way). stream: the populations
 // of a whole register go out with non-temporal stores (out[i] + cell aligned to simd::bytes).
 // Liquid cells covered by particles (covered = true; whole registers whose slots are consecutive):
 // the PSM collision (lbm/psm/psm_kernel.hpp, psm_collide) in place of the fluid one, the solid
 // moments read from and q = beta rho, m = beta rho u - F written to the coverage's slot arrays from
 // `slot` on, as the scalar general path does for a liquid cell (fluid share 1).
+template <class T>
+inline constexpr bool liquid_holds_mass = !std::is_same_v<T, double>;  // see above
+
 struct CoveredSlots {
   const double* const* in10;  // E, EU[3], EUU[6]
   double* const* out4;        // q, m[3]
@@ -60,15 +64,13 @@ struct CoveredSlots {
 
 template <bool walls, bool stream, bool covered, class T, class Col, class Relax>
 [[gnu::flatten]] inline void liquid_register(const T* const* in, T* const* out, const std::ptrdiff_t* off, std::size_t cell,
-                                             int n, const std::uint8_t* flags, std::uint8_t wall_bit, double* mass,
-                                             T* rho_out, T* const* u_out, const T* grav, const Col& col, const Relax& relax,
+                                             int n, const std::uint8_t* flags, std::uint8_t wall_bit, double* mass, T* rho_out, T* const* u_out, const T* grav, const Col& col, const Relax& relax,
                                              const CoveredSlots* cs = nullptr) {
   using namespace d3q19;
   using V = simd::Vec<T>;
   constexpr int W = V::width;
-  constexpr bool dm_from_density = std::is_same_v<T, double>;  // see above
   V s[Q], seq[Q], j[3], u[3], F[3], drho;
-  simd::WideSum<T> dm;
+  simd::WideSum<T> dm;  // float: the link sums of the mass exchange (see above)
   s[0] = V::load(in[0] + cell);
   for_q<Q>([&](auto i) __attribute__((always_inline)) {
     if constexpr (i > 0) {
@@ -77,16 +79,15 @@ template <bool walls, bool stream, bool covered, class T, class Col, class Relax
         const V fo = V::load(in[opp[i]] + cell);
         const V open = simd::lanes_without<T>(flags + (cell - off[i]), wall_bit);  // 1: non-wall source, 0: wall
         s[i] = select(open, fin, fo);
-        if constexpr (!dm_from_density) dm.add_difference(if_positive(open, fin), if_positive(open, fo));
+        if constexpr (liquid_holds_mass<T>) dm.add_difference(if_positive(open, fin), if_positive(open, fo));
       } else {
         s[i] = fin;
-        if constexpr (!dm_from_density) dm.add_difference(fin, V::load(in[opp[i]] + cell));
+        if constexpr (liquid_holds_mass<T>) dm.add_difference(fin, V::load(in[opp[i]] + cell));
       }
     }
   });
+  if constexpr (liquid_holds_mass<T>) dm.add_to(mass + cell, n);
   moments(s, drho, j);
-  if constexpr (dm_from_density) dm.add_difference(drho, V::load(rho_out + cell) - V(1));
-  dm.add_to(mass + cell, n);
   const V rho = V(1) + drho;
   for (int d = 0; d < 3; ++d) F[d] = rho * V(grav[d]);
   const V inv_rho = V(1) / rho;

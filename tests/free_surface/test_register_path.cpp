@@ -1,5 +1,6 @@
 // The free surface's register path (lbm/free_surface/liquid_run_simd.hpp: liquid cells a
-// simd::Vec of cells at a time, wall links lane by lane, partial registers at run ends) against its
+// simd::Vec of cells at a time, wall links lane by lane, partial registers at run ends;
+// interface_run_simd.hpp: runs of interface cells, double populations) against its
 // scalar path on the same scene: a dam break in a y-periodic box with walls on x and z, so that
 // bulk, near-wall and interface cells, short and long runs all occur. The providers with a register
 // form (ConstantOmega, SmagorinskyOmega without state bytes) are compared with providers of the
@@ -19,8 +20,13 @@ namespace {
 
 const int nx = 43, ny = 5, nz = 24;  // 43: runs that end inside a register
 
+fs::Reconstruction reconstruction = fs::Reconstruction::gas_links;  // set by a test
+bool surface_datum = true;
+
 FreeSurfaceParams params(CollisionModel model) {
   FreeSurfaceParams p;
+  p.reconstruction = reconstruction;
+  p.surface_at_fill = surface_datum;
   p.model = model;
   p.tau = 0.52;
   p.gravity = {0.0, 0.0, -4e-4};
@@ -96,6 +102,67 @@ TEST(FreeSurfaceRegisterPath, ConstantRateBgkEqualsScalarPathDouble) {
   const int n = box().grid().cells();
   std::vector<double> omega(n, 1.0 / 0.52);
   run_pair<double>(ConstantOmega<double>{1.0 / 0.52}, FieldOmega<double>{omega.data()}, CollisionModel::bgk, 400, 1e-12);
+}
+
+TEST(FreeSurfaceRegisterPath, CellFaceDatumEqualsScalarPathDouble) {
+  // the other pressure datum of the interface cells' reconstruction
+  const int n = box().grid().cells();
+  std::vector<double> omega(n, 1.0 / 0.52);
+  surface_datum = false;
+  run_pair<double>(ConstantOmega<double>{1.0 / 0.52}, FieldOmega<double>{omega.data()}, CollisionModel::trt, 400, 1e-12);
+  surface_datum = true;
+}
+
+TEST(FreeSurfaceRegisterPath, NormalRuleEqualsScalarPathDouble) {
+  // The normal rule reconstructs the links with c_i.n < 0: on the flat top of the column the
+  // tangential links have c_i.n = 0 up to round-off, and the two paths' 1e-16 differences in the
+  // fills flip that decision within a few steps (a 1e-5..1e-4 jump in those populations, not a
+  // fault of either path; when depends on the compiler's contractions). So the paths are compared
+  // over the first step, whose fills are the exact initial ones in both, from a rippled surface
+  // (interface fills varying along x and y) so that normals have every component.
+  const int n = box().grid().cells();
+  std::vector<double> omega(n, 1.0 / 0.52);
+  reconstruction = fs::Reconstruction::gas_and_normal;
+  FreeSurfaceSolver<double, ConstantOmega<double>> a(box(), params(CollisionModel::trt), {1.0 / 0.52});
+  FreeSurfaceSolver<double, FieldOmega<double>> b(box(), params(CollisionModel::trt), {omega.data()});
+  reconstruction = fs::Reconstruction::gas_links;
+  FreeSurfaceSolver<double, ConstantOmega<double>> gas_links_only(box(), params(CollisionModel::trt), {1.0 / 0.52});
+  auto rippled = [](auto& s) {
+    s.initialize([&](int x, int y, int z, double& fill, double& rho, std::array<double, 3>& u) {
+      fill = (x <= 14 && z <= 17) ? 1.0 : (x <= 14 && z == 18) ? 0.5 + 0.35 * std::sin(0.9 * x + 1.7 * y) : 0.0;
+      rho = 1.0 + 3.0 * 4e-4 * std::max(0.0, 18.0 - (z - 0.5));
+      u = {0.0, 0.0, 0.0};
+    });
+  };
+  rippled(a);
+  rippled(b);
+  a.step();
+  b.step();
+  const Diff d = compare(a, b);
+  EXPECT_EQ(d.flag_mismatch, 0u);
+  EXPECT_LT(d.mass, 1e-12);
+  EXPECT_LT(d.population, 1e-12);
+  // and the rule matters in that step (else the comparison would not test it)
+  rippled(gas_links_only);
+  gas_links_only.step();
+  EXPECT_GT(compare(a, gas_links_only).population, 1e-6);
+}
+
+TEST(FreeSurfaceRegisterPath, SceneHoldsRunsOfInterfaceCells) {
+  // the comparisons above mean something for the interface registers only if runs of 4 or more
+  // interface cells occur (the top of the column, the spreading sheet)
+  FreeSurfaceSolver<double, ConstantOmega<double>> a(box(), params(CollisionModel::trt), {1.0 / 0.52});
+  start(a);
+  std::size_t runs = 0;
+  for (int k = 0; k < 400; ++k) {
+    a.step();
+    std::size_t len = 0;
+    a.for_each_active([&](std::size_t c, int, int, int) {
+      len = a.flag(c) != fs::kInterface ? 0 : (a.flag(c - 1) == fs::kInterface ? len + 1 : 1);
+      if (len == 4) ++runs;
+    });
+  }
+  EXPECT_GT(runs, 1000u);
 }
 
 TEST(FreeSurfaceRegisterPath, ConstantRateTrtEqualsScalarPathFloat) {

@@ -1,0 +1,100 @@
+#pragma once
+// Register (simd::Vec) update of runs of interface cells of the free surface (lbm/free_surface/
+// free_surface_solver.hpp, step 1), double populations: the scalar general path of the solver's
+// kernel on simd::Vec<double>::width consecutive interface cells at once, lane by lane the same
+// arithmetic in the same order:
+//   (1a) mass exchange over every link (Koerner et al. 2005, eq. 7-9): weight 1 from a liquid
+//        neighbour, (eps_x + eps_n)/2 from an interface one, nothing over gas and wall links;
+//   (1b) gas-side reconstruction (Koerner eq. 10) f_i = f_i^eq(rho_G,i, u) + f_ibar^eq(rho_G,i, u)
+//        - f_ibar with the cell's velocity of the previous step, for links from gas and, with the
+//        normal rule, links arriving against the normal n = -grad eps; rho_G,i is the gas density at
+//        the link midpoint, extrapolated hydrostatically from the surface inside the cell (datum);
+//   (1c) Guo-forced collision with gravity through the relaxation provider's register form.
+// Only for interface cells not covered by particles (flags exactly kInterface) and providers with a
+// register form; the solver takes it for runs of a few cells or more (the top layer of a sheet),
+// single cells (the ends of rows) stay on the scalar path.
+#include <cstddef>
+#include <cstdint>
+
+#include "lbm/d3q19.hpp"
+#include "lbm/equilibrium.hpp"
+#include "lbm/free_surface/cell_flags.hpp"
+#include "lbm/simd.hpp"
+
+namespace lbm::fs {
+
+// What the interface update reads besides the populations (lattice units).
+struct InterfaceInputs {
+  const std::uint8_t* flags;  // readable a register's width past the last cell
+  const double* fill;
+  double* mass;
+  double* rho;
+  double* const* u;            // read: the velocity of the previous step; written: the new one
+  const std::ptrdiff_t* axis;  // offsets of +x, +y, +z (normal by central differences)
+  const double* rg_link;       // rho_G (1 - 1.5 c_i.g), or rho_G without the datum
+  double rho_gas;
+  const double* gravity;       // lattice units
+  bool normal_rule, datum;
+};
+
+template <class Col, class Relax>
+[[gnu::flatten]] inline void interface_register(const double* const* in, double* const* out, const std::ptrdiff_t* off,
+                                                std::size_t cell, int n, const InterfaceInputs& a, const Col& col,
+                                                const Relax& relax) {
+  using namespace d3q19;
+  using V = simd::Vec<double>;
+  const V one(1.0), zero(0.0);
+  const V uo[3] = {V::load(a.u[0] + cell), V::load(a.u[1] + cell), V::load(a.u[2] + cell)};
+  const V usq = V(1.5) * (uo[0] * uo[0] + uo[1] * uo[1] + uo[2] * uo[2]);
+  const V ex = V::load(a.fill + cell);
+  // n = -grad eps, walls taking the cell's own fill
+  V nrm[3];
+  for (int d = 0; d < 3; ++d) {
+    const std::size_t lo = cell - a.axis[d], hi = cell + a.axis[d];
+    const V el = select(simd::lanes_without<double>(a.flags + lo, kWall), V::load(a.fill + lo), ex);
+    const V eh = select(simd::lanes_without<double>(a.flags + hi, kWall), V::load(a.fill + hi), ex);
+    nrm[d] = V(0.5) * (el - eh);
+  }
+  V gs = zero;  // rho_G 3 g.(x - x_s), x_s = x + n/|n| (eps - 1/2)
+  if (a.datum) {
+    const V nn = simd::sqrt(nrm[0] * nrm[0] + nrm[1] * nrm[1] + nrm[2] * nrm[2]);
+    const V e = simd::clamp(ex, zero, one) - V(0.5);
+    V t = zero;
+    for (int d = 0; d < 3; ++d) t -= V(3.0 * a.rho_gas * a.gravity[d]) * nrm[d] / select(nn - V(1e-9), nn, one) * e;
+    gs = if_positive(nn - V(1e-9), t);
+  }
+  V s[Q], seq[Q], j[3], u[3], F[3], drho;
+  V dm = zero;
+  s[0] = V::load(in[0] + cell);
+  for_q<Q>([&](auto i) __attribute__((always_inline)) {
+    if constexpr (i > 0) {
+      const std::uint8_t* fn = a.flags + (cell - off[i]);
+      const V not_wall = simd::lanes_without<double>(fn, kWall), not_gas = simd::lanes_without<double>(fn, kGas);
+      const V from_liquid = one - simd::lanes_without<double>(fn, kLiquid);
+      const V fo = V::load(in[opp[i]] + cell), fin = V::load(in[i] + (cell - off[i]));
+      const V cu = V(double(c[i][0])) * uo[0] + V(double(c[i][1])) * uo[1] + V(double(c[i][2])) * uo[2];
+      const V rg = gs + V(a.rg_link[i]);
+      const V rec = V(2 * w[i]) * (rg * (one + V(4.5) * cu * cu - usq) - one) - fo;
+      const V wgt = select(from_liquid, one, V(0.5) * (ex + V::load(a.fill + (cell - off[i]))));
+      dm += wgt * if_positive(not_wall * not_gas, fin - fo);
+      V against = zero;  // c_i.n < 0 under the normal rule
+      if (a.normal_rule)
+        against = if_positive(-(V(double(c[i][0])) * nrm[0] + V(double(c[i][1])) * nrm[1] + V(double(c[i][2])) * nrm[2]), one);
+      s[i] = select(not_wall, select(not_gas, select(against, rec, fin), rec), fo);
+    }
+  });
+  (V::load(a.mass + cell) + dm).store_first(a.mass + cell, n);
+  moments(s, drho, j);
+  const V rho = one + drho;
+  for (int d = 0; d < 3; ++d) F[d] = rho * V(a.gravity[d]);
+  const V inv_rho = one / rho;
+  for (int d = 0; d < 3; ++d) u[d] = (j[d] + V(0.5) * F[d]) * inv_rho;
+  equilibrium_shifted(drho, rho, u, seq);
+  const V omega = relax(cell, s, seq, rho, u, F);
+  col.collide(s, seq, omega, u, F);
+  for_q<Q>([&](auto i) __attribute__((always_inline)) { s[i].store_first(out[i] + cell, n); });
+  rho.store_first(a.rho + cell, n);
+  for (int d = 0; d < 3; ++d) u[d].store_first(a.u[d] + cell, n);
+}
+
+}  // namespace lbm::fs
