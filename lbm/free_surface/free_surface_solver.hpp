@@ -445,7 +445,7 @@ void FreeSurfaceSolver<T, Relax>::periodic_exchange() {
   // consecutive ghosts at a time; the populations over the stretch of the block from its first to
   // its last liquid/interface image (gas ghosts in between receive stale values that nothing reads).
   const std::size_t nruns = periodic_runs_.size();
-#pragma omp parallel for schedule(static) if (periodic_ghosts_ > 16384)
+#pragma omp parallel for schedule(static) if (periodic_ghosts_ > 4096)
   for (std::size_t r = 0; r < nruns; ++r) {
     PeriodicRun& run = periodic_runs_[r];
     const bool active = row_active_[run.row] != 0;
@@ -777,7 +777,7 @@ void FreeSurfaceSolver<T, Relax>::mark_conversions() {
   const double kappa = p_.hysteresis;
   const std::size_t nspans = spans_.size();
   std::size_t forced = 0;
-#pragma omp parallel reduction(+ : forced) if (active_cells_ > 65536)
+#pragma omp parallel reduction(+ : forced) if (active_cells_ > 32768)
   {
     auto& lf = tl_fill_[omp_get_thread_num()];
     auto& le = tl_empty_[omp_get_thread_num()];
@@ -928,13 +928,13 @@ void FreeSurfaceSolver<T, Relax>::finish_step() {
   double share = 0.0;
   if (pool_ != 0.0) {
     std::size_t ni = 0;
-#pragma omp parallel for reduction(+ : ni) schedule(static) if (active_cells_ > 65536)
+#pragma omp parallel for reduction(+ : ni) schedule(static) if (active_cells_ > 32768)
     for (std::size_t sp = 0; sp < nspans; ++sp)
       for (std::size_t k = next_interface(sp, 0); k < spans_[sp].length; k = next_interface(sp, k + 1))
         ni += flags_[spans_[sp].start + k] == fs::kInterface;
     if (ni > 0) { share = pool_ / double(ni); pool_ -= share * double(ni); }
   }
-#pragma omp parallel for schedule(static) if (active_cells_ > 65536)
+#pragma omp parallel for schedule(static) if (active_cells_ > 32768)
   for (std::size_t sp = 0; sp < nspans; ++sp)
     for (std::size_t k = next_interface(sp, 0); k < spans_[sp].length; k = next_interface(sp, k + 1)) {
       const std::size_t cell = spans_[sp].start + k;
