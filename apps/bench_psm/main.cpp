@@ -1,6 +1,10 @@
 // bench_psm: cost of the partially saturated collision per covered cell relative to the plain
 // fluid core, and the time breakdown of a coupled step (issue 6). Thin: no physics here.
-//   bench_psm [n=64] [steps=40] [particles=200] [d_cells=8]
+//   bench_psm [n=64] [steps=40] [particles=200] [d_cells=8] [only=all|trt|bgk|float|coupled]
+// Each case is best run in its own process (`only`): the first solver a process allocates runs up to
+// ~25% faster than the later ones (measured: BGK 1.66x when first, 2.15x when third; the plain
+// core and the PSM pass of one case share a solver, so their ratio is fair either way only up to
+// that).
 #include <omp.h>
 
 #include <algorithm>
@@ -8,6 +12,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "apps/bench_lbm/load_average.hpp"
@@ -55,11 +60,21 @@ void kernel_cost(int n, int steps, lbm::CollisionModel model, const char* name) 
     const double uu[6] = {u[0] * u[0], u[1] * u[1], u[2] * u[2], u[0] * u[1], u[0] * u[2], u[1] * u[2]};
     for (int a = 0; a < 6; ++a) cov.EUU[a][s] = 0.4 * uu[a];
   }
-  f.attach_coverage(&cov);
-  const double t_psm = median_step(f, steps);
-  f.attach_coverage(nullptr);
-  std::printf("%-14s plain %7.1f MLUPS   PSM (all cells covered) %7.1f MLUPS   cost per covered cell %.2fx\n", name,
-              cells / t_plain * 1e-6, cells / t_psm * 1e-6, t_psm / t_plain);
+  // plain and PSM steps in alternating chunks of the same solver: the ratio is the median of the
+  // chunk ratios, so that machine noise (and the state of the memory) hits both alike
+  std::vector<double> tp{t_plain}, tq, ratio;
+  for (int rep = 0; rep < 5; ++rep) {
+    f.attach_coverage(&cov);
+    tq.push_back(median_step(f, std::max(3, steps / 4)));
+    f.attach_coverage(nullptr);
+    if (rep > 0) tp.push_back(median_step(f, std::max(3, steps / 4)));
+    ratio.push_back(tq.back() / tp.back());
+  }
+  std::sort(ratio.begin(), ratio.end());
+  std::sort(tp.begin(), tp.end());
+  std::sort(tq.begin(), tq.end());
+  std::printf("%-14s plain %7.1f MLUPS   PSM (all cells covered) %7.1f MLUPS   cost per covered cell %.2fx (median of 5 chunk ratios)\n",
+              name, cells / tp[tp.size() / 2] * 1e-6, cells / tq[tq.size() / 2] * 1e-6, ratio[ratio.size() / 2]);
 }
 
 void coupled(int n, int steps, int np, double d_cells) {
@@ -122,10 +137,11 @@ int main(int argc, char** argv) {
   const double d = argc > 4 ? std::atof(argv[4]) : 8.0;
   print_load("before");
   std::printf("bench_psm: %d threads\n", omp_get_max_threads());
-  kernel_cost<double>(n, steps, lbm::CollisionModel::trt, "double TRT");
-  kernel_cost<double>(n, steps, lbm::CollisionModel::bgk, "double BGK");
-  kernel_cost<float>(n, steps, lbm::CollisionModel::trt, "float TRT");
-  coupled(n, steps, np, d);
+  const std::string only = argc > 5 ? argv[5] : "all";
+  if (only == "all" || only == "trt") kernel_cost<double>(n, steps, lbm::CollisionModel::trt, "double TRT");
+  if (only == "all" || only == "bgk") kernel_cost<double>(n, steps, lbm::CollisionModel::bgk, "double BGK");
+  if (only == "all" || only == "float") kernel_cost<float>(n, steps, lbm::CollisionModel::trt, "float TRT");
+  if (only == "all" || only == "coupled") coupled(n, steps, np, d);
   print_load("after");
   return 0;
 }

@@ -73,11 +73,12 @@ template <class U>
 // BU = beta EU, BUU = beta EUU:
 //   s_i <- s_i + (1 - B) d_i + B (s_ibar - s_i - seq_ibar) + sum_s B_s seq_i(u_s),
 //   sum_s B_s seq_i(u_s) = w_i [B drho + rho (3 c.BU + 4.5 c c : BUU - 1.5 tr BUU)].
+// BGK is TRT with omega- = omega+ (the callers pass omega_m = omega_p for BGK): one even/odd pair form
+// for both.
 template <class Col, bool forced, class U>
 [[gnu::always_inline]] inline void psm_collide(U* s, U drho, U rho, const U* u, const U* F, U omega_p, U omega_m, U beta,
                                                const U* EU, const U* EUU, U E) {
   using namespace d3q19;
-  constexpr bool trt = std::is_same_v<Col, TRT>;
   const U usq = U(1.5) * (u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
   const U uF = forced ? u[0] * F[0] + u[1] * F[1] + u[2] * F[2] : U(0);
   const U kp = U(1) - U(0.5) * omega_p, km = U(1) - U(0.5) * omega_m;
@@ -100,26 +101,13 @@ template <class Col, bool forced, class U>
     const U cu = cx * u[0] + cy * u[1] + cz * u[2];
     const U eq_even = U(w[i]) * (drho + rho * (U(4.5) * cu * cu - usq)), eq_odd = U(w[i]) * rho * U(3) * cu;
     const U seqi = eq_even + eq_odd, seqo = eq_even - eq_odd;
-    U di, dob;
-    if constexpr (trt) {
-      U dp = -omega_p * (U(0.5) * ((si + so) - (seqi + seqo))), dm = -omega_m * (U(0.5) * ((si - so) - (seqi - seqo)));
-      if constexpr (forced) {
-        const U cF = cx * F[0] + cy * F[1] + cz * F[2];
-        dp += kp * (U(w[i]) * (U(9) * cu * cF - U(3) * uF));
-        dm += km * (U(w[i]) * U(3) * cF);
-      }
-      di = dp + dm;
-      dob = dp - dm;
-    } else {
-      di = -omega_p * (si - seqi);
-      dob = -omega_p * (so - seqo);
-      if constexpr (forced) {  // S_i = w_i [3 (c_i - u).F + 9 (c_i.u)(c_i.F)]: even part +- odd part over the pair
-        const U cF = cx * F[0] + cy * F[1] + cz * F[2];
-        const U s_even = kp * (U(w[i]) * (U(9) * cu * cF - U(3) * uF)), s_odd = kp * (U(w[i]) * U(3) * cF);
-        di += s_even + s_odd;
-        dob += s_even - s_odd;
-      }
+    U dp = -omega_p * (U(0.5) * ((si + so) - (seqi + seqo))), dm = -omega_m * (U(0.5) * ((si - so) - (seqi - seqo)));
+    if constexpr (forced) {  // Guo: S_i = w_i [3 (c_i - u).F + 9 (c_i.u)(c_i.F)], even and odd parts
+      const U cF = cx * F[0] + cy * F[1] + cz * F[2];
+      dp += kp * (U(w[i]) * (U(9) * cu * cF - U(3) * uF));
+      dm += km * (U(w[i]) * U(3) * cF);
     }
+    const U di = dp + dm, dob = dp - dm;
     // solid: sum_s B_s Omega^s in shifted form
     const U cbu = cx * bu[0] + cy * bu[1] + cz * bu[2];
     const U ccbuu = cx * cx * buu[0] + cy * cy * buu[1] + cz * cz * buu[2] +
