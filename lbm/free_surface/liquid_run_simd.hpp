@@ -100,7 +100,7 @@ template <bool walls, bool stream, bool covered, class T, class Col, class Relax
     V omega_m = omega;
     if constexpr (std::is_same_v<Col, TRT>) omega_m = col.omega_minus(omega);
     const V beta = psm::solid_beta(sol[0], V(1) / omega - V(0.5), cs->nt_weighting);
-    psm::psm_collide<Col, true>(s, drho, rho, u, F, omega, omega_m, beta, sol + 1, sol + 4, sol[0]);
+    psm::psm_collide<true>(s, drho, rho, u, F, omega, omega_m, beta, sol + 1, sol + 4, sol[0]);
     const V q = beta * rho;
     psm::store_slots(cs->out4[0] + cs->slot, q);
     for (int a = 0; a < 3; ++a) psm::store_slots(cs->out4[1 + a] + cs->slot, q * u[a] - F[a]);

@@ -75,7 +75,7 @@ template <class U>
 //   sum_s B_s seq_i(u_s) = w_i [B drho + rho (3 c.BU + 4.5 c c : BUU - 1.5 tr BUU)].
 // BGK is TRT with omega- = omega+ (the callers pass omega_m = omega_p for BGK): one even/odd pair form
 // for both.
-template <class Col, bool forced, class U>
+template <bool forced, class U>
 [[gnu::always_inline]] inline void psm_collide(U* s, U drho, U rho, const U* u, const U* F, U omega_p, U omega_m, U beta,
                                                const U* EU, const U* EUU, U E) {
   using namespace d3q19;
@@ -131,7 +131,7 @@ inline T collide_cell(const T* s, const T* /*seq*/, T drho, T rho, const T* u, c
 #pragma GCC unroll 19
   for (int i = 0; i < d3q19::Q; ++i) out[i] = s[i];
   const T beta = solid_beta(sol.E, T(1) / omega - T(0.5), nt_weighting);
-  psm_collide<Col, true>(out, drho, rho, u, F, omega, omega_m, beta, sol.EU, sol.EUU, sol.E);
+  psm_collide<true>(out, drho, rho, u, F, omega, omega_m, beta, sol.EU, sol.EUU, sol.E);
   return beta;
 }
 
@@ -247,7 +247,7 @@ template <Store mode, class T, class Collision, class Force>
   else F[0] = F[1] = F[2] = U(0);
   for (int a = 0; a < 3; ++a) u[a] = Force::active ? (j[a] + U(0.5) * F[a]) * inv_rho : j[a] * inv_rho;
   const U beta = solid_beta(sol[0], U(x), nt);
-  psm_collide<Collision, Force::active>(s, drho, rho, u, F, U(r.omega), U(r.omega_m), beta, sol + 1, sol + 4, sol[0]);
+  psm_collide<Force::active>(s, drho, rho, u, F, U(r.omega), U(r.omega_m), beta, sol + 1, sol + 4, sol[0]);
   for_q<Q>([&](auto i) __attribute__((always_inline)) {
     if constexpr (mode == Store::scalar) rout[i][k] = s[i];
     else if constexpr (mode == Store::vector) s[i].store(rout[i] + k);

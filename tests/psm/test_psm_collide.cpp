@@ -149,7 +149,7 @@ TEST(PsmCollide, RegisterKernelMatchesScalarLaneByLane) {
     V sv[Q];
     for (int i = 0; i < Q; ++i) sv[i] = s[i];
     const V beta = psm::solid_beta(E, V(x), nt);
-    psm::psm_collide<TRT, true>(sv, drho, rho, u, F, V(omega_p), V(omega_m), beta, EU, EUU, E);
+    psm::psm_collide<true>(sv, drho, rho, u, F, V(omega_p), V(omega_m), beta, EU, EUU, E);
     for (int l = 0; l < W; ++l) {
       double seq[Q], out[Q];
       equilibrium_shifted(cells[l].drho, cells[l].rho, cells[l].u, seq);
