@@ -68,8 +68,8 @@ class CoupledStepT {
   int substeps() const { return n_sub_; }
   double dem_dt() const { return units_.dt() / n_sub_; }
   const StageTimes& times() const { return times_; }
-  psm::PsmCoupler& psm() { return psm_; }
-  const psm::PsmCoupler& psm() const { return psm_; }
+  psm::PsmCouplerOf<typename Fluid::value_type>& psm() { return psm_; }
+  const psm::PsmCouplerOf<typename Fluid::value_type>& psm() const { return psm_; }
   fines::FinesModel& fines() { return fines_; }
   // Hydrodynamic force/torque of the last step per particle slot (SI).
   const std::vector<dem::Vec3>& hydro_force() const { return force_; }
@@ -88,7 +88,7 @@ class CoupledStepT {
   dem::System& dem_;
   lbm::UnitConverter units_;
   CouplingParams p_;
-  psm::PsmCoupler psm_;
+  psm::PsmCouplerOf<typename Fluid::value_type> psm_;
   fines::FinesModel fines_;
   std::vector<dem::Vec3> force_, torque_;
   int n_sub_ = 1;

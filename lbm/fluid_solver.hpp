@@ -36,6 +36,7 @@ struct FluidParams {
 template <class T>
 class FluidSolver {
  public:
+  using value_type = T;  // the population type
   FluidSolver(Geometry geometry, const FluidParams& params);
 
   // Sets every fluid cell to the equilibrium of rho(x,y,z), u(x,y,z) (interior coordinates).
@@ -86,7 +87,7 @@ class FluidSolver {
   // Partially saturated cells (DESIGN 7.1, lbm/psm/): with a coverage attached, each step runs the
   // plain kernel over coverage->uncovered and the PSM kernel over coverage->covered (same policies);
   // the owner (coupling/) refills it before every step. nullptr detaches (the plain core again).
-  void attach_coverage(psm::SolidCoverage* coverage) { coverage_ = coverage; }
+  void attach_coverage(psm::SolidCoverageOf<T>* coverage) { coverage_ = coverage; }
   const std::vector<Span>& fluid_spans() const { return spans_; }
   // rho_f / rho_ref of a cell (1 without the per-cell density field).
   double fluid_density(std::size_t cell) const { return rheo_.density.empty() ? 1.0 : double(rheo_.density[cell]); }
@@ -132,7 +133,7 @@ class FluidSolver {
   std::vector<T> omega_;
   RheologyFields<T> rheo_;
   std::function<void()> kernel_;
-  psm::SolidCoverage* coverage_ = nullptr;  // PSM work lists (owned by coupling/), or none
+  psm::SolidCoverageOf<T>* coverage_ = nullptr;  // PSM work lists (owned by coupling/), or none
   long steps_ = 0;
 };
 

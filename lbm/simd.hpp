@@ -1,8 +1,6 @@
 #pragma once
-// Compile-time lattice loops and a fixed-width SIMD value, for the specialised stream-collide
-// kernel (lbm/stream_collide_simd.hpp).
-// - for_q<N>(f) calls f(std::integral_constant<int, i>) for i = 0..N-1 (the 19 row loads and
-//   stores of a register of cells, each with its own pointer, unrolled at compile time).
+// A fixed-width SIMD value, for the specialised stream-collide kernel (lbm/stream_collide_simd.hpp;
+// for_q, the compile-time lattice loop, is in lbm/lattice_sums.hpp).
 // - Vec<T> holds simd::bytes/sizeof(T) lanes over the GCC/Clang vector extensions; it has the
 //   arithmetic operators and a broadcast constructor, so that the formulas written for one cell
 //   (moments, equilibrium_shifted, BGK/TRT::collide) instantiate on a whole register of cells.
@@ -14,18 +12,9 @@
 #include <type_traits>
 #include <utility>
 
-namespace lbm {
+#include "lbm/lattice_sums.hpp"
 
-// Callers mark their lambdas __attribute__((always_inline)) (the [[gnu::]] spelling there would
-// apply to the lambda type and be ignored): the unrolled bodies must not be left as calls.
-template <class F, int... I>
-[[gnu::always_inline]] inline void for_q_seq(F& f, std::integer_sequence<int, I...>) {
-  (f(std::integral_constant<int, I>{}), ...);
-}
-template <int N, class F>
-[[gnu::always_inline]] inline void for_q(F&& f) {
-  for_q_seq(f, std::make_integer_sequence<int, N>{});
-}
+namespace lbm {
 
 namespace simd {
 

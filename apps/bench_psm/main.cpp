@@ -46,7 +46,7 @@ void kernel_cost(int n, int steps, lbm::CollisionModel model, const char* name) 
   const double cells = double(f.fluid_cells());
   const double t_plain = median_step(f, steps);
   // every cell covered (E = 0.4, a moving solid): the PSM kernel over the whole box
-  lbm::psm::SolidCoverage cov;
+  lbm::psm::SolidCoverageOf<T> cov;
   std::uint32_t slot = 0;
   for (const auto& sp : f.fluid_spans()) {
     cov.covered.push_back({sp.start, sp.length, slot});

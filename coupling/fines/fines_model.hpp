@@ -79,8 +79,8 @@ class FinesModel {
   // step (its E gives V_fluid,k), `slot_of(cell)` its slot or -1. `population(i, cell)` reads the
   // post-collision populations (transport). Then pushes rho_f and M to the fluid through
   // set_density(cell, rho_f/rho_ref) and set_multiplier(cell, M).
-  template <class Fluid>
-  void update(const lbm::psm::SolidCoverage& cov, Fluid& fluid);
+  template <class S, class Fluid>
+  void update(const lbm::psm::SolidCoverageOf<S>& cov, Fluid& fluid);
 
   // Totals (m^3): fines in cells + pending = total broken volume, to round-off.
   double fines_volume() const;

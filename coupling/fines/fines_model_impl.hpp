@@ -49,8 +49,8 @@ void FinesModel::push(Fluid& fluid, std::size_t cell, double v) {
   fluid.set_viscosity_multiplier(cell, v > 0.0 ? viscosity_ratio(v) : 1.0);
 }
 
-template <class Fluid>
-void FinesModel::update(const lbm::psm::SolidCoverage& cov, Fluid& fluid) {
+template <class S, class Fluid>
+void FinesModel::update(const lbm::psm::SolidCoverageOf<S>& cov, Fluid& fluid) {
   if (p_.mode == Mode::off) return;
   if (!fluid.has_rheology_fields())
     throw std::invalid_argument("fines: the fluid needs its per-cell density and viscosity fields (rheology.per_cell_fields)");
@@ -59,7 +59,7 @@ void FinesModel::update(const lbm::psm::SolidCoverage& cov, Fluid& fluid) {
   covered_prev_.clear();
   for (const auto& sp : cov.covered)
     for (std::uint32_t k = 0; k < sp.length; ++k) {
-      efrac_[sp.start + k] = cov.E[sp.slot + k];
+      efrac_[sp.start + k] = double(cov.E[sp.slot + k]);
       covered_prev_.push_back(sp.start + k);
     }
   if (p_.mode == Mode::transport) {

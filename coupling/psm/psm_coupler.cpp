@@ -10,8 +10,9 @@
 
 namespace coupling::psm {
 
-PsmCoupler::PsmCoupler(const lbm::Geometry& geometry, const std::vector<lbm::Span>& fluid_spans,
-                       const lbm::UnitConverter& units, const PsmParams& params)
+template <class S>
+PsmCouplerOf<S>::PsmCouplerOf(const lbm::Geometry& geometry, const std::vector<lbm::Span>& fluid_spans,
+                              const lbm::UnitConverter& units, const PsmParams& params)
     : geo_(geometry), grid_(geometry.grid()), periodic_(geometry.periodic()), spans_(fluid_spans), units_(units),
       prm_(params) {
   if (prm_.subcells < 1 || prm_.subcells > 16) throw std::invalid_argument("PsmCoupler: subcells must be in [1, 16]");
@@ -21,19 +22,22 @@ PsmCoupler::PsmCoupler(const lbm::Geometry& geometry, const std::vector<lbm::Spa
   cov_.uncovered = spans_;
 }
 
-std::array<double, 3> PsmCoupler::to_lattice(const dem::Vec3& x) const {
+template <class S>
+std::array<double, 3> PsmCouplerOf<S>::to_lattice(const dem::Vec3& x) const {
   // cell (i) has its centre at origin + (i - 1/2) dx, so the lattice coordinate of x is
   // (x - origin)/dx + 1/2, and cell i spans [i - 1/2, i + 1/2).
   return {units_.length_to_lattice(x.x - prm_.origin[0]) + 0.5, units_.length_to_lattice(x.y - prm_.origin[1]) + 0.5,
           units_.length_to_lattice(x.z - prm_.origin[2]) + 0.5};
 }
 
-dem::Vec3 PsmCoupler::cell_centre(int x, int y, int z) const {
+template <class S>
+dem::Vec3 PsmCouplerOf<S>::cell_centre(int x, int y, int z) const {
   return {prm_.origin[0] + units_.length_to_si(x - 0.5), prm_.origin[1] + units_.length_to_si(y - 0.5),
           prm_.origin[2] + units_.length_to_si(z - 0.5)};
 }
 
-void PsmCoupler::build(const dem::Particles& p) {
+template <class S>
+void PsmCouplerOf<S>::build(const dem::Particles& p) {
   const std::size_t np = p.size();
   const int n[3] = {grid_.nx, grid_.ny, grid_.nz};
   const int sub = prm_.subcells;
@@ -199,17 +203,20 @@ void PsmCoupler::build(const dem::Particles& p) {
       euu[4] += c.eps * c.us[0] * c.us[2];
       euu[5] += c.eps * c.us[1] * c.us[2];
     }
-    cov_.E[s] = std::min(e, 1.0);
-    for (int a = 0; a < 3; ++a) cov_.EU[a][s] = eu[a];
-    for (int a = 0; a < 6; ++a) cov_.EUU[a][s] = euu[a];
-    cov_.q[s] = 0.0;
-    for (int a = 0; a < 3; ++a) cov_.m[a][s] = 0.0;
-    vol += cov_.E[s];
+    cov_.E[s] = S(std::min(e, 1.0));
+    for (int a = 0; a < 3; ++a) cov_.EU[a][s] = S(eu[a]);
+    for (int a = 0; a < 6; ++a) cov_.EUU[a][s] = S(euu[a]);
+    cov_.q[s] = S(0);
+    for (int a = 0; a < 3; ++a) cov_.m[a][s] = S(0);
+    vol += std::min(e, 1.0);
   }
   stats_.covered_cells = slots;
   stats_.contributions = contrib_.size();
   stats_.capped_cells = capped;
   stats_.solid_volume = vol;
 }
+
+template class PsmCouplerOf<double>;
+template class PsmCouplerOf<float>;
 
 }  // namespace coupling::psm

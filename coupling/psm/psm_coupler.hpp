@@ -66,13 +66,15 @@ struct CoverageStats {
   double solid_volume = 0;  // sum of eps over cells, in cells (lattice volume)
 };
 
-class PsmCoupler {
+// S: the slot type of the coverage (the fluid's population type, lbm/psm/solid_coverage.hpp).
+template <class S>
+class PsmCouplerOf {
  public:
-  PsmCoupler(const lbm::Geometry& geometry, const std::vector<lbm::Span>& fluid_spans, const lbm::UnitConverter& units,
+  PsmCouplerOf(const lbm::Geometry& geometry, const std::vector<lbm::Span>& fluid_spans, const lbm::UnitConverter& units,
              const PsmParams& params = {});
 
-  lbm::psm::SolidCoverage& coverage() { return cov_; }
-  const lbm::psm::SolidCoverage& coverage() const { return cov_; }
+  lbm::psm::SolidCoverageOf<S>& coverage() { return cov_; }
+  const lbm::psm::SolidCoverageOf<S>& coverage() const { return cov_; }
   const std::vector<Contribution>& contributions() const { return contrib_; }
   const CoverageStats& stats() const { return stats_; }
   const PsmParams& params() const { return prm_; }
@@ -101,7 +103,7 @@ class PsmCoupler {
   std::vector<lbm::Span> spans_;  // static fluid spans
   lbm::UnitConverter units_;
   PsmParams prm_;
-  lbm::psm::SolidCoverage cov_;
+  lbm::psm::SolidCoverageOf<S> cov_;
   std::vector<Contribution> contrib_;             // in particle order
   std::vector<std::vector<Contribution>> local_;  // per thread
   std::vector<std::size_t> pstart_;               // particle -> first contribution
@@ -112,15 +114,16 @@ class PsmCoupler {
   CoverageStats stats_;
 };
 
+template <class S>
 template <class DensityFn>
-void PsmCoupler::forces(const dem::Particles& p, DensityFn&& rho_f, std::vector<dem::Vec3>& force,
+void PsmCouplerOf<S>::forces(const dem::Particles& p, DensityFn&& rho_f, std::vector<dem::Vec3>& force,
                         std::vector<dem::Vec3>& torque) const {
   const std::size_t np = p.size();
   force.assign(np, dem::Vec3{});
   torque.assign(np, dem::Vec3{});
   if (pstart_.size() != np + 1) return;  // not built for this particle set
-  const double* q = cov_.q.data();
-  const double* m[3] = {cov_.m[0].data(), cov_.m[1].data(), cov_.m[2].data()};
+  const S* q = cov_.q.data();
+  const S* m[3] = {cov_.m[0].data(), cov_.m[1].data(), cov_.m[2].data()};
   const double fscale = units_.force_to_si(1.0);
 #pragma omp parallel for schedule(dynamic, 4) if (contrib_.size() > 20000)
   for (std::size_t i = 0; i < np; ++i) {
@@ -129,8 +132,9 @@ void PsmCoupler::forces(const dem::Particles& p, DensityFn&& rho_f, std::vector<
       const Contribution& c = contrib_[k];
       const std::size_t sl = std::size_t(c.slot);
       const double w = c.eps * rho_f(c.cell) * fscale;
-      const dem::Vec3 f{w * (m[0][sl] - q[sl] * c.us[0]), w * (m[1][sl] - q[sl] * c.us[1]),
-                        w * (m[2][sl] - q[sl] * c.us[2])};
+      const double qs = double(q[sl]);
+      const dem::Vec3 f{w * (double(m[0][sl]) - qs * c.us[0]), w * (double(m[1][sl]) - qs * c.us[1]),
+                        w * (double(m[2][sl]) - qs * c.us[2])};
       F += f;
       Tq += dem::cross(dem::Vec3{c.r[0], c.r[1], c.r[2]}, f);
     }
@@ -138,5 +142,9 @@ void PsmCoupler::forces(const dem::Particles& p, DensityFn&& rho_f, std::vector<
     torque[i] = Tq;
   }
 }
+
+extern template class PsmCouplerOf<double>;
+extern template class PsmCouplerOf<float>;
+using PsmCoupler = PsmCouplerOf<double>;
 
 }  // namespace coupling::psm

@@ -126,6 +126,7 @@ struct ConversionCounts {
 template <class T, class Relax = ConstantOmega<T>>
 class FreeSurfaceSolver {
  public:
+  using value_type = T;  // the population type
   using InitFn = std::function<void(int, int, int, double& fill, double& rho, std::array<double, 3>& u)>;
 
   FreeSurfaceSolver(Geometry geometry, const FreeSurfaceParams& params, Relax relax)
@@ -192,7 +193,7 @@ class FreeSurfaceSolver {
 
   // Partially saturated cells: the coverage (nullptr detaches) and the static spans over which the
   // owner builds it (every interior non-wall cell, whatever its free-surface type).
-  void attach_coverage(psm::SolidCoverage* coverage) {
+  void attach_coverage(psm::SolidCoverageOf<T>* coverage) {
     coverage_ = coverage;
     if (coverage_ && slot_.empty()) slot_.assign(grid().cells(), 0);
   }
@@ -287,7 +288,7 @@ class FreeSurfaceSolver {
   ConversionCounts conv_;
   std::variant<BGK, TRT> collision_;
   std::vector<Span> static_spans_;             // interior non-wall cells (PSM coverage domain)
-  psm::SolidCoverage* coverage_ = nullptr;     // owned by coupling/, or none
+  psm::SolidCoverageOf<T>* coverage_ = nullptr;     // owned by coupling/, or none
   std::vector<std::uint32_t> slot_;            // covered slot per cell (valid where kSolid is set)
   T* multiplier_ = nullptr;                    // caller-owned per-cell fields, or none
   T* density_ = nullptr;
@@ -501,7 +502,7 @@ void FreeSurfaceSolver<T, Relax>::kernel(const Col& col) {
   double rg_link[Q];
   for (int i = 0; i < Q; ++i)
     rg_link[i] = p_.rho_gas * (datum ? 1.0 - 1.5 * (c[i][0] * p_.gravity[0] + c[i][1] * p_.gravity[1] + c[i][2] * p_.gravity[2]) : 1.0);
-  psm::SolidCoverage* cov = coverage_;
+  psm::SolidCoverageOf<T>* cov = coverage_;
   const bool nt_weighting = cov && cov->weighting == psm::Weighting::noble_torczynski;
   const bool stream = register_store_mode(g, g_, true) == Store::stream;  // outputs aligned alike
 #pragma omp parallel if (active_cells_ > 32768)
@@ -523,8 +524,8 @@ void FreeSurfaceSolver<T, Relax>::kernel(const Col& col) {
     T* rho_p = rho_.data();
     T* const u_p[3] = {u_[0].data(), u_[1].data(), u_[2].data()};
     constexpr std::size_t W = std::size_t(simd::Vec<T>::width);
-    const double* in10[10] = {nullptr};
-    double* out4[4] = {nullptr};
+    const T* in10[10] = {nullptr};
+    T* out4[4] = {nullptr};
     if (cov) {
       in10[0] = cov->E.data();
       for (int a = 0; a < 3; ++a) in10[1 + a] = cov->EU[a].data();
@@ -591,7 +592,7 @@ void FreeSurfaceSolver<T, Relax>::kernel(const Col& col) {
     // n cells from q in one register: with the wall tests if one of them is next to a wall;
     // covered: the PSM collision with the slots of cs.
     auto register_cells = [&](std::size_t q, std::size_t n, auto streamed, auto covered,
-                              const fs::CoveredSlots* cs) __attribute__((always_inline)) {
+                              const fs::CoveredSlots<T>* cs) __attribute__((always_inline)) {
       constexpr bool st = decltype(streamed)::value, cv = decltype(covered)::value;
       if constexpr (has_register_form<Relax>::value) {
         if (fs::any_byte_set(near_wall + q, int(n)))
@@ -655,7 +656,7 @@ void FreeSurfaceSolver<T, Relax>::kernel(const Col& col) {
           for (; k + W <= k1; k += W) {
             const std::size_t q = base + k;
             if (slot_[q + W - 1] - slot_[q] != W - 1) break;
-            const fs::CoveredSlots cs{in10, out4, slot_[q], nt_weighting};
+            const fs::CoveredSlots<T> cs{in10, out4, slot_[q], nt_weighting};
             if (stream && (q - aligned_cell) % W == 0) register_cells(q, W, std::true_type{}, std::true_type{}, &cs);
             else register_cells(q, W, std::false_type{}, std::true_type{}, &cs);
             done = true;
@@ -754,9 +755,9 @@ void FreeSurfaceSolver<T, Relax>::kernel(const Col& col) {
           T post[Q];
           const T beta = psm::collide_cell(s, seq, drho, rho, u, F, omega, col_t, sol, post, nt_weighting);
           for (int i = 0; i < Q; ++i) out[i][cell] = post[i];
-          const double phi = self_liquid ? 1.0 : std::clamp(fill[cell], 0.0, 1.0);
-          cov->q[sl] = phi * double(beta * rho);
-          for (int a = 0; a < 3; ++a) cov->m[a][sl] = phi * double(beta * rho * u[a] - F[a]);
+          const T phi = self_liquid ? T(1) : T(std::clamp(fill[cell], 0.0, 1.0));
+          cov->q[sl] = phi * (beta * rho);
+          for (int a = 0; a < 3; ++a) cov->m[a][sl] = phi * (beta * rho * u[a] - F[a]);
         } else {
           col_t.collide(s, seq, omega, u, F);
           for (int i = 0; i < Q; ++i) out[i][cell] = s[i];

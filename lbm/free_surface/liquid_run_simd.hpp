@@ -55,9 +55,10 @@ inline bool any_byte_set(const std::uint8_t* p, int n) {
 template <class T>
 inline constexpr bool liquid_holds_mass = !std::is_same_v<T, double>;  // see above
 
+template <class T>
 struct CoveredSlots {
-  const double* const* in10;  // E, EU[3], EUU[6]
-  double* const* out4;        // q, m[3]
+  const T* const* in10;  // E, EU[3], EUU[6]
+  T* const* out4;        // q, m[3]
   std::size_t slot;
   bool nt_weighting;
 };
@@ -65,7 +66,7 @@ struct CoveredSlots {
 template <bool walls, bool stream, bool covered, class T, class Col, class Relax>
 [[gnu::flatten]] inline void liquid_register(const T* const* in, T* const* out, const std::ptrdiff_t* off, std::size_t cell,
                                              int n, const std::uint8_t* flags, std::uint8_t wall_bit, double* mass, T* rho_out, T* const* u_out, const T* grav, const Col& col, const Relax& relax,
-                                             const CoveredSlots* cs = nullptr) {
+                                             const CoveredSlots<T>* cs = nullptr) {
   using namespace d3q19;
   using V = simd::Vec<T>;
   constexpr int W = V::width;

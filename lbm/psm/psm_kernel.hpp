@@ -67,14 +67,21 @@ template <class U>
 }
 
 // The PSM update of one cell (U = T) or a register of cells (U = simd::Vec<T>), in place on the
-// pulled shifted populations s, fused per pair (i, ibar = i + 9) so that no second set of 19
-// populations is live. With d_i the change the scene's fluid collision makes (BGK or TRT with Guo
-// forcing: the formulas of lbm/collision.hpp, forced = false for F = 0), B = beta E,
+// pulled shifted populations s. With d_i the change the scene's fluid collision makes (BGK or TRT
+// with Guo forcing: the formulas of lbm/collision.hpp, forced = false for F = 0), B = beta E,
 // BU = beta EU, BUU = beta EUU:
 //   s_i <- s_i + (1 - B) d_i + B (s_ibar - s_i - seq_ibar) + sum_s B_s seq_i(u_s),
 //   sum_s B_s seq_i(u_s) = w_i [B drho + rho (3 c.BU + 4.5 c c : BUU - 1.5 tr BUU)].
-// BGK is TRT with omega- = omega+ (the callers pass omega_m = omega_p for BGK): one even/odd pair form
-// for both.
+// BGK is TRT with omega- = omega+ (the callers pass omega_m = omega_p for BGK).
+// The same update per opposite pair (i, ibar = i + 9), written on the half sum and half difference
+// sig = (s_i + s_ibar)/2, del = (s_i - s_ibar)/2 (then s_i = sig + del, s_ibar = sig - del). With
+// seq_i = e + d, seq_ibar = e - d (e = w [drho + rho (4.5 (c.u)^2 - 1.5 u.u)], d = 3 w rho c.u),
+// a+ = (1 - B) w+, a- = (1 - B) w-, f+ = (1 - B)(1 - w+/2), f- = (1 - B)(1 - w-/2) and the Guo
+// parts S+ = w (9 (c.u)(c.F) - 3 u.F), S- = 3 w c.F:
+//   sig' = sig (1 - a+) + e (a+ - B) + f+ S+ + w [B drho + rho (4.5 c c : BUU - 1.5 tr BUU)]
+//   del' = del (1 - a- - 2B) + d (a- + B) + f- S- + 3 w rho c.BU
+// (sum and difference of the two lines above), which collects into per-cell factors so that a pair
+// costs about 18 operations instead of 40.
 template <bool forced, class U>
 [[gnu::always_inline]] inline void psm_collide(U* s, U drho, U rho, const U* u, const U* F, U omega_p, U omega_m, U beta,
                                                const U* EU, const U* EUU, U E) {
@@ -92,31 +99,33 @@ template <bool forced, class U>
     if constexpr (forced) d0 += kp * U(w[0]) * U(-3) * uF;
     s[0] = s[0] + keep * d0 + (B * (-seq0) + U(w[0]) * (B * drho - rho * tr));
   }
-#pragma GCC unroll 9
-  for (int i = 1; i <= 9; ++i) {
-    const int o = i + 9;
-    const U cx = U(c[i][0]), cy = U(c[i][1]), cz = U(c[i][2]);
-    const U si = s[i], so = s[o];
-    // fluid: equilibrium and collision (lbm/equilibrium.hpp, lbm/collision.hpp)
-    const U cu = cx * u[0] + cy * u[1] + cz * u[2];
-    const U eq_even = U(w[i]) * (drho + rho * (U(4.5) * cu * cu - usq)), eq_odd = U(w[i]) * rho * U(3) * cu;
-    const U seqi = eq_even + eq_odd, seqo = eq_even - eq_odd;
-    U dp = -omega_p * (U(0.5) * ((si + so) - (seqi + seqo))), dm = -omega_m * (U(0.5) * ((si - so) - (seqi - seqo)));
-    if constexpr (forced) {  // Guo: S_i = w_i [3 (c_i - u).F + 9 (c_i.u)(c_i.F)], even and odd parts
-      const U cF = cx * F[0] + cy * F[1] + cz * F[2];
-      dp += kp * (U(w[i]) * (U(9) * cu * cF - U(3) * uF));
-      dm += km * (U(w[i]) * U(3) * cF);
+  const U ap = keep * omega_p, am = keep * omega_m, fp = keep * kp, fm = keep * km;
+  const U gp = U(0.5) * (U(1) - ap), hp = ap - B, gm = U(0.5) * (U(1) - am) - B, hm = am + B;
+  // sig' = sig gp + K_w + L_w (hp (c.u)^2 + c c : BUU) [+ P_w (c.u)(c.F)],
+  // del' = del gm + R_w (hm c.u + c.BU) [+ Qf_w c.F], for the two weights w1 (axes), w2 (diagonals)
+  U base = (hp + B) * drho - rho * (hp * usq + tr);
+  if constexpr (forced) base = base - U(3) * fp * uF;
+  const U K[2] = {U(w[1]) * base, U(w[4]) * base};
+  const U L[2] = {U(4.5 * w[1]) * rho, U(4.5 * w[4]) * rho};
+  const U R[2] = {U(3 * w[1]) * rho, U(3 * w[4]) * rho};
+  const U P[2] = {U(9 * w[1]) * fp, U(9 * w[4]) * fp};
+  const U Qf[2] = {U(3 * w[1]) * fm, U(3 * w[4]) * fm};
+  for_q<9>([&](auto k) __attribute__((always_inline)) {
+    constexpr int i = k + 1, o = i + 9, cls = i <= 3 ? 0 : 1;
+    static_assert(w[i] == (cls == 0 ? w[1] : w[4]));
+    const U cu = cdot<i>(u), cbu = cdot<i>(bu), ccbuu = ccdot<i>(buu);
+    U even = K[cls] + L[cls] * (hp * (cu * cu) + ccbuu);
+    U odd = R[cls] * (hm * cu + cbu);
+    if constexpr (forced) {
+      const U cF = cdot<i>(F);
+      even = even + P[cls] * (cu * cF);
+      odd = odd + Qf[cls] * cF;
     }
-    const U di = dp + dm, dob = dp - dm;
-    // solid: sum_s B_s Omega^s in shifted form
-    const U cbu = cx * bu[0] + cy * bu[1] + cz * bu[2];
-    const U ccbuu = cx * cx * buu[0] + cy * cy * buu[1] + cz * cz * buu[2] +
-                    U(2) * (cx * cy * buu[3] + cx * cz * buu[4] + cy * cz * buu[5]);
-    const U even = U(w[i]) * (B * drho + rho * (U(4.5) * ccbuu - tr));
-    const U odd = U(w[i]) * rho * U(3) * cbu;
-    s[i] = si + keep * di + (B * (so - si - seqo) + (even + odd));
-    s[o] = so + keep * dob + (B * (si - so - seqi) + (even - odd));
-  }
+    const U sig = (s[i] + s[o]) * gp + even;
+    const U del = (s[i] - s[o]) * gm + odd;
+    s[i] = sig + del;
+    s[o] = sig - del;
+  });
 }
 
 // The PSM collision of one cell, callable from any kernel (the generic PSM pass, and the
@@ -138,17 +147,17 @@ inline T collide_cell(const T* s, const T* /*seq*/, T drho, T rho, const T* u, c
 // The generic pull stream-collide over the covered spans: same streaming, moments, force,
 // relaxation and collision policies as lbm::stream_collide, plus the solid term. Writes q, m per slot.
 template <class T, class Collision, class Relax, class Force>
-void stream_collide_psm_generic(const Grid& g, const Populations<T>& src, Populations<T>& dst, SolidCoverage& cov,
+void stream_collide_psm_generic(const Grid& g, const Populations<T>& src, Populations<T>& dst, SolidCoverageOf<T>& cov,
                                 const Collision& col, const Relax& relax, const Force& force) {
   using namespace d3q19;
   const std::size_t nspans = cov.covered.size();
   const CoveredSpan* spans = cov.covered.data();
-  const double* E = cov.E.data();
-  const double* EU[3] = {cov.EU[0].data(), cov.EU[1].data(), cov.EU[2].data()};
-  const double* EUU[6];
+  const T* E = cov.E.data();
+  const T* EU[3] = {cov.EU[0].data(), cov.EU[1].data(), cov.EU[2].data()};
+  const T* EUU[6];
   for (int a = 0; a < 6; ++a) EUU[a] = cov.EUU[a].data();
-  double* q = cov.q.data();
-  double* m[3] = {cov.m[0].data(), cov.m[1].data(), cov.m[2].data()};
+  T* q = cov.q.data();
+  T* m[3] = {cov.m[0].data(), cov.m[1].data(), cov.m[2].data()};
   const bool nt_weighting = cov.weighting == Weighting::noble_torczynski;
 #pragma omp parallel if (cov.slots > 2048)
   {
@@ -198,39 +207,30 @@ void stream_collide_psm_generic(const Grid& g, const Populations<T>& src, Popula
         const T beta = collide_cell(s, seq, drho, rho, u, F, omega, col_t, sol, post, nt);
 #pragma GCC unroll 19
         for (int i = 0; i < Q; ++i) row_out[i][k] = post[i];
-        q[sl] = double(beta * rho);
-        for (int a = 0; a < 3; ++a) m[a][sl] = double(beta * rho * u[a] - F[a]);
+        q[sl] = beta * rho;
+        for (int a = 0; a < 3; ++a) m[a][sl] = beta * rho * u[a] - F[a];
       }
     }
   }
 }
 
-// Slot data (double) in and out of a cell or a register of cells of type U.
-template <class U>
-[[gnu::always_inline]] inline U load_slots(const double* p) {
-  if constexpr (std::is_floating_point_v<U>) {
-    return U(*p);
-  } else if constexpr (std::is_same_v<U, simd::Vec<double>>) {
-    return U::load(p);
-  } else {
-    U r;
-    for (int l = 0; l < U::width; ++l) r.v[l] = float(p[l]);
-    return r;
-  }
+// Slot data in and out of a cell (U = T) or a register of cells (U = simd::Vec<T>) of one span.
+template <class U, class S>
+[[gnu::always_inline]] inline U load_slots(const S* p) {
+  if constexpr (std::is_floating_point_v<U>) return U(*p);
+  else return U::load(p);
 }
-template <class U>
-[[gnu::always_inline]] inline void store_slots(double* p, U x) {
-  if constexpr (std::is_floating_point_v<U>) *p = double(x);
-  else if constexpr (std::is_same_v<U, simd::Vec<double>>) x.store(p);
-  else
-    for (int l = 0; l < U::width; ++l) p[l] = double(x.v[l]);
+template <class U, class S>
+[[gnu::always_inline]] inline void store_slots(S* p, U x) {
+  if constexpr (std::is_floating_point_v<U>) *p = S(x);
+  else x.store(p);
 }
 
 // Pull, PSM-update and store the cells k (one, or a register's width) of a covered span: rows as in
 // lbm::pull_update, the slot arrays of the span's first cell in `in10` (E, EU, EUU) and `out4` (q, m).
 template <Store mode, class T, class Collision, class Force>
-[[gnu::flatten]] inline void pull_update_psm(const T* const* rin, T* const* rout, const double* const* in10,
-                                             double* const* out4, std::size_t k, std::size_t cell,
+[[gnu::flatten]] inline void pull_update_psm(const T* const* rin, T* const* rout, const T* const* in10,
+                                             T* const* out4, std::size_t k, std::size_t cell,
                                              const FixedRates<T, Collision>& r, T x, bool nt, const Force& force) {
   using namespace d3q19;
   using U = std::conditional_t<mode == Store::scalar, T, simd::Vec<T>>;
@@ -260,7 +260,7 @@ template <Store mode, class T, class Collision, class Force>
 }
 
 template <Store mode, class T, class Collision, class Force>
-void stream_collide_psm_spans(const Grid& g, const Populations<T>& src, Populations<T>& dst, SolidCoverage& cov,
+void stream_collide_psm_spans(const Grid& g, const Populations<T>& src, Populations<T>& dst, SolidCoverageOf<T>& cov,
                               const Collision& col, T omega, const Force& force) {
   using namespace d3q19;
   constexpr std::size_t W = std::size_t(simd::Vec<T>::width);
@@ -269,9 +269,9 @@ void stream_collide_psm_spans(const Grid& g, const Populations<T>& src, Populati
   const std::size_t nspans = cov.covered.size();
   const CoveredSpan* spans = cov.covered.data();
   const bool nt_weighting = cov.weighting == Weighting::noble_torczynski;
-  const double* in10[10] = {cov.E.data(),      cov.EU[0].data(),  cov.EU[1].data(),  cov.EU[2].data(),  cov.EUU[0].data(),
+  const T* in10[10] = {cov.E.data(),      cov.EU[0].data(),  cov.EU[1].data(),  cov.EU[2].data(),  cov.EUU[0].data(),
                             cov.EUU[1].data(), cov.EUU[2].data(), cov.EUU[3].data(), cov.EUU[4].data(), cov.EUU[5].data()};
-  double* out4[4] = {cov.q.data(), cov.m[0].data(), cov.m[1].data(), cov.m[2].data()};
+  T* out4[4] = {cov.q.data(), cov.m[0].data(), cov.m[1].data(), cov.m[2].data()};
 #pragma omp parallel if (cov.slots > 2048)
   {
     const FixedRates<T, Collision> rates(col, omega);
@@ -281,8 +281,8 @@ void stream_collide_psm_spans(const Grid& g, const Populations<T>& src, Populati
     std::ptrdiff_t pull[Q];
     const T* rin[Q];
     T* rout[Q];
-    const double* rsin[10];
-    double* rsout[4];
+    const T* rsin[10];
+    T* rsout[4];
     for (int i = 0; i < Q; ++i) pull[i] = -g.offset(c[i][0], c[i][1], c[i][2]);
 #pragma omp for schedule(static)
     for (std::size_t sp = 0; sp < nspans; ++sp) {
@@ -312,7 +312,7 @@ void stream_collide_psm_spans(const Grid& g, const Populations<T>& src, Populati
 
 // The PSM pass over the covered spans; the specialised register kernel where the scene allows it.
 template <class T, class Collision, class Relax, class Force>
-void stream_collide_psm(const Grid& g, const Populations<T>& src, Populations<T>& dst, SolidCoverage& cov,
+void stream_collide_psm(const Grid& g, const Populations<T>& src, Populations<T>& dst, SolidCoverageOf<T>& cov,
                         const Collision& col, const Relax& relax, const Force& force, bool streaming_stores) {
   if (cov.covered.empty()) return;
   if constexpr (std::is_same_v<Relax, ConstantOmega<T>> &&

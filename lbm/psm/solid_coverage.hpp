@@ -38,18 +38,23 @@ struct CoveredSpan {
 // -2.1 / -8.8% at d = 8 with B = E, against -5 to -11% (d = 12) and -13 to -23% (d = 8) with NT.
 enum class Weighting { solid_fraction, noble_torczynski };
 
-struct SolidCoverage {
+// S: the type of the per-slot numbers, the population type of the solver the coverage is attached
+// to (float slots for float populations: a covered cell then moves 56 bytes of solid data instead of
+// 112, against 152 of populations; docs/performance.md).
+template <class S>
+struct SolidCoverageOf {
+  using value_type = S;
   Weighting weighting = Weighting::solid_fraction;
   std::vector<Span> uncovered;        // work list of the plain kernel
   std::vector<CoveredSpan> covered;   // work list of the PSM kernel
   std::size_t slots = 0;              // number of covered cells
   // inputs per slot
-  std::vector<double> E;
-  std::vector<double> EU[3];
-  std::vector<double> EUU[6];
+  std::vector<S> E;
+  std::vector<S> EU[3];
+  std::vector<S> EUU[6];
   // outputs per slot, written by the PSM kernel
-  std::vector<double> q;
-  std::vector<double> m[3];   // (B/E) rho u - F: F the cell's body-force density (the buoyancy term)
+  std::vector<S> q;
+  std::vector<S> m[3];   // (B/E) rho u - F: F the cell's body-force density (the buoyancy term)
 
   // Grows the per-slot arrays to hold n slots (amortised: capacity is kept between steps).
   void resize(std::size_t n) {
@@ -63,5 +68,6 @@ struct SolidCoverage {
     for (auto& a : m) a.resize(cap);
   }
 };
+using SolidCoverage = SolidCoverageOf<double>;
 
 }  // namespace lbm::psm

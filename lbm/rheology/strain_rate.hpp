@@ -21,19 +21,14 @@ namespace lbm::rheology {
 
 // The six independent components of Pc (xx, yy, zz, xy, xz, yz).
 template <class T>
-inline void corrected_neq_flux(const T* s, const T* seq, const T* u, const T* F, T* P) {
+[[gnu::always_inline]] inline void corrected_neq_flux(const T* s, const T* seq, const T* u, const T* F, T* P) {
   using namespace d3q19;
-  T xx = 0, yy = 0, zz = 0, xy = 0, xz = 0, yz = 0;
+  T n[Q];
 #pragma GCC unroll 19
-  for (int i = 0; i < Q; ++i) {
-    const T n = s[i] - seq[i];
-    xx += T(c[i][0] * c[i][0]) * n;
-    yy += T(c[i][1] * c[i][1]) * n;
-    zz += T(c[i][2] * c[i][2]) * n;
-    xy += T(c[i][0] * c[i][1]) * n;
-    xz += T(c[i][0] * c[i][2]) * n;
-    yz += T(c[i][1] * c[i][2]) * n;
-  }
+  for (int i = 0; i < Q; ++i) n[i] = s[i] - seq[i];
+  // sum_i c_i c_i n_i without its zero terms (lbm/lattice_sums.hpp)
+  const T xx = moment2<0, 0>(n), yy = moment2<1, 1>(n), zz = moment2<2, 2>(n);
+  const T xy = moment2<0, 1>(n), xz = moment2<0, 2>(n), yz = moment2<1, 2>(n);
   P[0] = xx + u[0] * F[0];
   P[1] = yy + u[1] * F[1];
   P[2] = zz + u[2] * F[2];

@@ -2,6 +2,7 @@
 //  - with no solid (E = 0) it is the plain BGK / TRT collision with Guo forcing (lbm/collision.hpp);
 //  - mass is conserved and the momentum changes by F + B rho (u_s - u) (Noble & Torczynski 1998,
 //    eq. 9; several contributions: sum_s B_s rho (u_s - u));
+//  - with 0 < E < 1 and two contributions it is that sum term by term, both weightings;
 //  - with E = 1 and B = E the post-collision populations are the equilibrium at u_s plus the
 //    bounce-back of the non-equilibrium part (NT's solid term alone);
 //  - the register kernel (simd::Vec) gives the scalar result lane by lane.
@@ -95,6 +96,42 @@ TEST(PsmCollide, MassConservedMomentumChangesByForcePlusSolidExchange) {
         // sum_s B_s rho (u_s - u) = beta rho (EU - E u)
         const double expected = c.F[a] + beta * c.rho * (sol.EU[a] - sol.E * c.u[a]);
         EXPECT_NEAR(j1[a] - j0[a], expected, 1e-15) << "component " << a << (nt ? " (NT weighting)" : "");
+      }
+    }
+}
+
+TEST(PsmCollide, PartlyCoveredCellIsTheDefinitionTermByTerm) {
+  // Two contributions, both weightings: out_i = s_i + (1 - B)(Omega^fluid_i + S_i) + sum_s B_s Omega^s_i,
+  // Omega^s_i = s_ibar - seq_ibar(rho, u) + seq_i(rho, u_s) - s_i (NT 1998 eq. 9, Owen et al. 2011),
+  // each term computed directly: checks the pair form of psm_collide (sig/del factors) at 0 < E < 1.
+  std::mt19937 rng(13);
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  for (bool nt : {false, true})
+    for (int trial = 0; trial < 20; ++trial) {
+      Cell c = random_cell(rng);
+      const double tau = 0.55 + 0.5 * U(rng), omega = 1.0 / tau;
+      const double eps[2] = {0.5 * U(rng), 0.4 * U(rng)};
+      const double us[2][3] = {{0.03 * U(rng), -0.01, 0.02 * U(rng)}, {-0.02, 0.04 * U(rng), 0.01}};
+      const double E = eps[0] + eps[1];
+      psm::CellSolid<double> sol{E, {0, 0, 0}, {0, 0, 0, 0, 0, 0}};
+      for (int k = 0; k < 2; ++k) {
+        const double* v = us[k];
+        for (int a = 0; a < 3; ++a) sol.EU[a] += eps[k] * v[a];
+        const double uu[6] = {v[0] * v[0], v[1] * v[1], v[2] * v[2], v[0] * v[1], v[0] * v[2], v[1] * v[2]};
+        for (int a = 0; a < 6; ++a) sol.EUU[a] += eps[k] * uu[a];
+      }
+      const double B = nt ? E * (tau - 0.5) / ((1.0 - E) + (tau - 0.5)) : E;
+      double seq[Q], plain[Q], out[Q], seq_s[2][Q];
+      equilibrium_shifted(c.drho, c.rho, c.u, seq);
+      for (int k = 0; k < 2; ++k) equilibrium_shifted(c.drho, c.rho, us[k], seq_s[k]);
+      for (int i = 0; i < Q; ++i) plain[i] = c.s[i];
+      TRT{}.collide(plain, seq, omega, c.u, c.F);
+      psm::collide_cell(c.s, seq, c.drho, c.rho, c.u, c.F, omega, TRT{}, sol, out, nt);
+      for (int i = 0; i < Q; ++i) {
+        double expected = c.s[i] + (1.0 - B) * (plain[i] - c.s[i]);
+        for (int k = 0; k < 2; ++k)
+          expected += B * eps[k] / E * (c.s[opp[i]] - seq[opp[i]] + seq_s[k][i] - c.s[i]);
+        EXPECT_NEAR(out[i], expected, 2e-16) << "direction " << i << (nt ? " (NT weighting)" : "");
       }
     }
 }
