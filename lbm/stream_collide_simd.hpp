@@ -1,7 +1,8 @@
 #pragma once
 // Specialised pull stream-collide for the common Newtonian scene: BGK or TRT, one constant
-// relaxation rate, no force or a uniform acceleration. The same formulas as lbm::stream_collide
-// (moments, equilibrium_shifted, BGK/TRT collide) run on simd::Vec<T>, i.e. on a register of
+// relaxation rate, no force or a uniform acceleration. The update of lbm::stream_collide (moments,
+// then BGK/TRT with Guo forcing in the pair form of lbm/pair_collide.hpp, equal to
+// equilibrium_shifted + BGK/TRT::collide up to round-off) runs on simd::Vec<T>, i.e. on a register of
 // consecutive cells along x at once: 19 unaligned row loads at x - c_i, the update in registers,
 // 19 register stores at x. With streaming stores a store fills a whole aligned register-width
 // (one cache line with AVX-512) of each output array, so no row buffer is needed; span ends that
@@ -15,6 +16,7 @@
 #include "lbm/equilibrium.hpp"
 #include "lbm/forcing.hpp"
 #include "lbm/grid.hpp"
+#include "lbm/pair_collide.hpp"
 #include "lbm/populations.hpp"
 #include "lbm/simd.hpp"
 #include "lbm/span.hpp"
@@ -31,31 +33,24 @@ struct FixedRates {
   }
 };
 
-// One update of the cells s holds (one cell for U = T, a register of cells for U = simd::Vec<T>).
+// One update of the cells s holds (one cell for U = T, a register of cells for U = simd::Vec<T>):
+// moments, then the collision per opposite pair without a separate equilibrium (lbm/pair_collide.hpp;
+// the same update as equilibrium_shifted + BGK/TRT::collide up to round-off).
 template <class U, class T, class Collision, class Force>
 [[gnu::always_inline]] inline void update_cells(U* s, std::size_t cell, const FixedRates<T, Collision>& r,
                                                 const Force& force) {
-  U seq[d3q19::Q], j[3], u[3], drho;
+  U j[3], u[3], F[3], drho;
   moments(s, drho, j);
   const U rho = U(1) + drho;
   const U inv_rho = U(1) / rho;
   if constexpr (Force::active) {
-    U F[3];
     force(cell, rho, F);
-    u[0] = (j[0] + U(0.5) * F[0]) * inv_rho;
-    u[1] = (j[1] + U(0.5) * F[1]) * inv_rho;
-    u[2] = (j[2] + U(0.5) * F[2]) * inv_rho;
-    equilibrium_shifted(drho, rho, u, seq);
-    if constexpr (std::is_same_v<Collision, TRT>) TRT::collide(s, seq, U(r.omega), U(r.omega_m), u, F);
-    else BGK::collide(s, seq, U(r.omega), u, F);
+    for (int a = 0; a < 3; ++a) u[a] = (j[a] + U(0.5) * F[a]) * inv_rho;
   } else {
-    u[0] = j[0] * inv_rho;
-    u[1] = j[1] * inv_rho;
-    u[2] = j[2] * inv_rho;
-    equilibrium_shifted(drho, rho, u, seq);
-    if constexpr (std::is_same_v<Collision, TRT>) TRT::collide_unforced(s, seq, U(r.omega), U(r.omega_m));
-    else BGK::collide_unforced(s, seq, U(r.omega));
+    F[0] = F[1] = F[2] = U(0);
+    for (int a = 0; a < 3; ++a) u[a] = j[a] * inv_rho;
   }
+  pair_collide<Force::active, false>(s, drho, rho, u, F, U(r.omega), U(r.omega_m));
 }
 
 // scalar: one cell; vector: unaligned register stores; stream: non-temporal register stores

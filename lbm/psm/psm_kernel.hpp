@@ -43,6 +43,7 @@
 #include "lbm/equilibrium.hpp"
 #include "lbm/forcing.hpp"
 #include "lbm/grid.hpp"
+#include "lbm/pair_collide.hpp"
 #include "lbm/populations.hpp"
 #include "lbm/psm/solid_coverage.hpp"
 #include "lbm/relaxation.hpp"
@@ -71,61 +72,15 @@ template <class U>
 // with Guo forcing: the formulas of lbm/collision.hpp, forced = false for F = 0), B = beta E,
 // BU = beta EU, BUU = beta EUU:
 //   s_i <- s_i + (1 - B) d_i + B (s_ibar - s_i - seq_ibar) + sum_s B_s seq_i(u_s),
-//   sum_s B_s seq_i(u_s) = w_i [B drho + rho (3 c.BU + 4.5 c c : BUU - 1.5 tr BUU)].
-// BGK is TRT with omega- = omega+ (the callers pass omega_m = omega_p for BGK).
-// The same update per opposite pair (i, ibar = i + 9), written on the half sum and half difference
-// sig = (s_i + s_ibar)/2, del = (s_i - s_ibar)/2 (then s_i = sig + del, s_ibar = sig - del). With
-// seq_i = e + d, seq_ibar = e - d (e = w [drho + rho (4.5 (c.u)^2 - 1.5 u.u)], d = 3 w rho c.u),
-// a+ = (1 - B) w+, a- = (1 - B) w-, f+ = (1 - B)(1 - w+/2), f- = (1 - B)(1 - w-/2) and the Guo
-// parts S+ = w (9 (c.u)(c.F) - 3 u.F), S- = 3 w c.F:
-//   sig' = sig (1 - a+) + e (a+ - B) + f+ S+ + w [B drho + rho (4.5 c c : BUU - 1.5 tr BUU)]
-//   del' = del (1 - a- - 2B) + d (a- + B) + f- S- + 3 w rho c.BU
-// (sum and difference of the two lines above), which collects into per-cell factors so that a pair
-// costs about 18 operations instead of 40.
+//   sum_s B_s seq_i(u_s) = w_i [B drho + rho (3 c.BU + 4.5 c c : BUU - 1.5 tr BUU)],
+// computed per opposite pair with per-cell factors (lbm/pair_collide.hpp, where the pair form is
+// derived). BGK is TRT with omega- = omega+ (the callers pass omega_m = omega_p for BGK).
 template <bool forced, class U>
 [[gnu::always_inline]] inline void psm_collide(U* s, U drho, U rho, const U* u, const U* F, U omega_p, U omega_m, U beta,
                                                const U* EU, const U* EUU, U E) {
-  using namespace d3q19;
-  const U usq = U(1.5) * (u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
-  const U uF = forced ? u[0] * F[0] + u[1] * F[1] + u[2] * F[2] : U(0);
-  const U kp = U(1) - U(0.5) * omega_p, km = U(1) - U(0.5) * omega_m;
-  const U B = beta * E, keep = U(1) - B;
   const U bu[3] = {beta * EU[0], beta * EU[1], beta * EU[2]};
   const U buu[6] = {beta * EUU[0], beta * EUU[1], beta * EUU[2], beta * EUU[3], beta * EUU[4], beta * EUU[5]};
-  const U tr = U(1.5) * (buu[0] + buu[1] + buu[2]);
-  {  // rest population: c = 0, opposite of itself
-    const U seq0 = U(w[0]) * (drho - rho * usq);
-    U d0 = -omega_p * (s[0] - seq0);
-    if constexpr (forced) d0 += kp * U(w[0]) * U(-3) * uF;
-    s[0] = s[0] + keep * d0 + (B * (-seq0) + U(w[0]) * (B * drho - rho * tr));
-  }
-  const U ap = keep * omega_p, am = keep * omega_m, fp = keep * kp, fm = keep * km;
-  const U gp = U(0.5) * (U(1) - ap), hp = ap - B, gm = U(0.5) * (U(1) - am) - B, hm = am + B;
-  // sig' = sig gp + K_w + L_w (hp (c.u)^2 + c c : BUU) [+ P_w (c.u)(c.F)],
-  // del' = del gm + R_w (hm c.u + c.BU) [+ Qf_w c.F], for the two weights w1 (axes), w2 (diagonals)
-  U base = (hp + B) * drho - rho * (hp * usq + tr);
-  if constexpr (forced) base = base - U(3) * fp * uF;
-  const U K[2] = {U(w[1]) * base, U(w[4]) * base};
-  const U L[2] = {U(4.5 * w[1]) * rho, U(4.5 * w[4]) * rho};
-  const U R[2] = {U(3 * w[1]) * rho, U(3 * w[4]) * rho};
-  const U P[2] = {U(9 * w[1]) * fp, U(9 * w[4]) * fp};
-  const U Qf[2] = {U(3 * w[1]) * fm, U(3 * w[4]) * fm};
-  for_q<9>([&](auto k) __attribute__((always_inline)) {
-    constexpr int i = k + 1, o = i + 9, cls = i <= 3 ? 0 : 1;
-    static_assert(w[i] == (cls == 0 ? w[1] : w[4]));
-    const U cu = cdot<i>(u), cbu = cdot<i>(bu), ccbuu = ccdot<i>(buu);
-    U even = K[cls] + L[cls] * (hp * (cu * cu) + ccbuu);
-    U odd = R[cls] * (hm * cu + cbu);
-    if constexpr (forced) {
-      const U cF = cdot<i>(F);
-      even = even + P[cls] * (cu * cF);
-      odd = odd + Qf[cls] * cF;
-    }
-    const U sig = (s[i] + s[o]) * gp + even;
-    const U del = (s[i] - s[o]) * gm + odd;
-    s[i] = sig + del;
-    s[o] = sig - del;
-  });
+  pair_collide<forced, true>(s, drho, rho, u, F, omega_p, omega_m, beta * E, bu, buu);
 }
 
 // The PSM collision of one cell, callable from any kernel (the generic PSM pass, and the
