@@ -25,7 +25,9 @@
 #include "lbm/d3q19.hpp"
 #include "lbm/collision.hpp"
 #include "lbm/equilibrium.hpp"
+#include "lbm/pair_collide.hpp"
 #include "lbm/psm/psm_kernel.hpp"
+#include "lbm/relaxation.hpp"
 #include "lbm/simd.hpp"
 
 namespace lbm::fs {
@@ -105,6 +107,11 @@ template <bool walls, bool stream, bool covered, class T, class Col, class Relax
     const V q = beta * rho;
     psm::store_slots(cs->out4[0] + cs->slot, q);
     for (int a = 0; a < 3; ++a) psm::store_slots(cs->out4[1 + a] + cs->slot, q * u[a] - F[a]);
+  } else if constexpr (std::is_same_v<Relax, ConstantOmega<T>>) {
+    // fixed rate: the pair form without the equilibrium (lbm/pair_collide.hpp), as the plain core
+    V omega_m = omega;
+    if constexpr (std::is_same_v<Col, TRT>) omega_m = col.omega_minus(omega);
+    pair_collide<true, false>(s, drho, rho, u, F, omega, omega_m);
   } else {
     col.collide(s, seq, omega, u, F);
   }
