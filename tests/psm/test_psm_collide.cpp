@@ -42,6 +42,18 @@ Cell random_cell(std::mt19937& rng) {
   return c;
 }
 
+// The solid moments E, EU, EUU of two contributions (eps_k, u_k) sharing a cell.
+psm::CellSolid<double> two_contributions(const double (&eps)[2], const double (&us)[2][3]) {
+  psm::CellSolid<double> sol{eps[0] + eps[1], {0, 0, 0}, {0, 0, 0, 0, 0, 0}};
+  for (int k = 0; k < 2; ++k) {
+    const double* v = us[k];
+    for (int a = 0; a < 3; ++a) sol.EU[a] += eps[k] * v[a];
+    const double uu[6] = {v[0] * v[0], v[1] * v[1], v[2] * v[2], v[0] * v[1], v[0] * v[2], v[1] * v[2]};
+    for (int a = 0; a < 6; ++a) sol.EUU[a] += eps[k] * uu[a];
+  }
+  return sol;
+}
+
 template <class Col>
 void expect_plain_when_uncovered(const Col& col) {
   std::mt19937 rng(7);
@@ -72,13 +84,7 @@ TEST(PsmCollide, MassConservedMomentumChangesByForcePlusSolidExchange) {
       // two contributions sharing the cell
       const double eps[2] = {0.6 * U(rng), 0.3 * U(rng)};
       const double us[2][3] = {{0.03, -0.01, 0.02}, {-0.02, 0.04, 0.0}};
-      psm::CellSolid<double> sol{eps[0] + eps[1], {0, 0, 0}, {0, 0, 0, 0, 0, 0}};
-      for (int k = 0; k < 2; ++k) {
-        for (int a = 0; a < 3; ++a) sol.EU[a] += eps[k] * us[k][a];
-        const double* v = us[k];
-        const double uu[6] = {v[0] * v[0], v[1] * v[1], v[2] * v[2], v[0] * v[1], v[0] * v[2], v[1] * v[2]};
-        for (int a = 0; a < 6; ++a) sol.EUU[a] += eps[k] * uu[a];
-      }
+      const psm::CellSolid<double> sol = two_contributions(eps, us);
       double seq[Q], out[Q];
       equilibrium_shifted(c.drho, c.rho, c.u, seq);
       const double beta = psm::collide_cell(c.s, seq, c.drho, c.rho, c.u, c.F, omega, TRT{}, sol, out, nt);
@@ -113,13 +119,7 @@ TEST(PsmCollide, PartlyCoveredCellIsTheDefinitionTermByTerm) {
       const double eps[2] = {0.5 * U(rng), 0.4 * U(rng)};
       const double us[2][3] = {{0.03 * U(rng), -0.01, 0.02 * U(rng)}, {-0.02, 0.04 * U(rng), 0.01}};
       const double E = eps[0] + eps[1];
-      psm::CellSolid<double> sol{E, {0, 0, 0}, {0, 0, 0, 0, 0, 0}};
-      for (int k = 0; k < 2; ++k) {
-        const double* v = us[k];
-        for (int a = 0; a < 3; ++a) sol.EU[a] += eps[k] * v[a];
-        const double uu[6] = {v[0] * v[0], v[1] * v[1], v[2] * v[2], v[0] * v[1], v[0] * v[2], v[1] * v[2]};
-        for (int a = 0; a < 6; ++a) sol.EUU[a] += eps[k] * uu[a];
-      }
+      const psm::CellSolid<double> sol = two_contributions(eps, us);
       const double B = nt ? E * (tau - 0.5) / ((1.0 - E) + (tau - 0.5)) : E;
       double seq[Q], plain[Q], out[Q], seq_s[2][Q];
       equilibrium_shifted(c.drho, c.rho, c.u, seq);
