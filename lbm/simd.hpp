@@ -29,6 +29,7 @@ inline constexpr std::size_t bytes = 16;
 template <class T>
 struct Vec {
   static_assert(std::is_same_v<T, float> || std::is_same_v<T, double>);
+  using value_type = T;
   static constexpr int width = int(bytes / sizeof(T));
   typedef T native __attribute__((vector_size(bytes)));
   native v;
@@ -167,6 +168,24 @@ template <class T>
   Vec<T> r;
   r.v = iv == 0 ? typename Vec<T>::native{} + T(1) : typename Vec<T>::native{};
   return r;
+}
+
+// Whether any of the register's width of bytes from p is non-zero (one or two 8-byte tests).
+template <class T>
+[[gnu::always_inline]] inline bool any_lane_byte(const std::uint8_t* p) {
+  constexpr int w = Vec<T>::width;
+  static_assert(w % 8 == 0 || w < 8);
+  if constexpr (w < 8) {
+    std::uint32_t b = 0;
+    std::memcpy(&b, p, w);
+    return b != 0;
+  } else {
+    std::uint64_t b[w / 8];
+    std::memcpy(b, p, w);
+    std::uint64_t any = 0;
+    for (int k = 0; k < w / 8; ++k) any |= b[k];
+    return any != 0;
+  }
 }
 
 // Sums of lattice quantities kept in double whatever T is (the free surface's mass exchange):

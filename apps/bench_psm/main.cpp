@@ -1,6 +1,7 @@
 // bench_psm: cost of the partially saturated collision per covered cell relative to the plain
 // fluid core, and the time breakdown of a coupled step (issue 6). Thin: no physics here.
-//   bench_psm [n=64] [steps=40] [particles=200] [d_cells=8] [only=all|trt|bgk|float|coupled]
+//   bench_psm [n=64] [steps=40] [particles=200] [d_cells=8] [only=all|trt|bgk|float|coupled] [shared=0.1]
+// `shared`: the share of covered cells with two contributions (their EUU is read; the others form it).
 // Each case is best run in its own process (`only`): the first solver a process allocates runs up to
 // ~25% faster than the later ones (measured: BGK 1.66x when first, 2.15x when third; the plain
 // core and the PSM pass of one case share a solver, so their ratio is fair either way only up to
@@ -37,7 +38,7 @@ double median_step(lbm::FluidSolver<T>& f, int steps) {
 }
 
 template <class T>
-void kernel_cost(int n, int steps, lbm::CollisionModel model, const char* name) {
+void kernel_cost(int n, int steps, lbm::CollisionModel model, const char* name, double shared) {
   lbm::FluidParams fp;
   fp.model = model;
   fp.tau = 0.8;
@@ -45,7 +46,8 @@ void kernel_cost(int n, int steps, lbm::CollisionModel model, const char* name) 
   lbm::FluidSolver<T> f(lbm::Geometry(lbm::Grid(n, n, n), {true, true, true}, {0, 1, 2, 3, 4, 5}), fp);
   const double cells = double(f.fluid_cells());
   const double t_plain = median_step(f, steps);
-  // every cell covered (E = 0.4, a moving solid): the PSM kernel over the whole box
+  // every cell covered (E = 0.4, a moving solid): the PSM kernel over the whole box; a share
+  // `shared` of the cells (spread evenly) holds two contributions of 0.2 at different velocities
   lbm::psm::SolidCoverageOf<T> cov;
   std::uint32_t slot = 0;
   for (const auto& sp : f.fluid_spans()) {
@@ -53,12 +55,19 @@ void kernel_cost(int n, int steps, lbm::CollisionModel model, const char* name) 
     slot += sp.length;
   }
   cov.resize(slot);
+  std::size_t nshared = 0;
   for (std::size_t s = 0; s < slot; ++s) {
+    const bool two = double(nshared) < shared * double(s + 1);
+    nshared += two;
+    const double v[2][3] = {{0.01, -0.02, 0.005}, {two ? -0.01 : 0.01, -0.02, two ? 0.015 : 0.005}};
     cov.E[s] = 0.4;
-    const double u[3] = {0.01, -0.02, 0.005};
-    for (int a = 0; a < 3; ++a) cov.EU[a][s] = 0.4 * u[a];
-    const double uu[6] = {u[0] * u[0], u[1] * u[1], u[2] * u[2], u[0] * u[1], u[0] * u[2], u[1] * u[2]};
-    for (int a = 0; a < 6; ++a) cov.EUU[a][s] = 0.4 * uu[a];
+    cov.mixed[s] = std::uint8_t(two);
+    for (int a = 0; a < 3; ++a) cov.EU[a][s] = 0.2 * (v[0][a] + v[1][a]);
+    for (int a = 0; a < 6; ++a) cov.EUU[a][s] = 0.0;
+    for (const auto& u : v) {
+      const double uu[6] = {u[0] * u[0], u[1] * u[1], u[2] * u[2], u[0] * u[1], u[0] * u[2], u[1] * u[2]};
+      for (int a = 0; a < 6; ++a) cov.EUU[a][s] += 0.2 * uu[a];
+    }
   }
   // plain and PSM steps in alternating chunks of the same solver: the ratio is the median of the
   // chunk ratios, so that machine noise (and the state of the memory) hits both alike
@@ -73,8 +82,9 @@ void kernel_cost(int n, int steps, lbm::CollisionModel model, const char* name) 
   std::sort(ratio.begin(), ratio.end());
   std::sort(tp.begin(), tp.end());
   std::sort(tq.begin(), tq.end());
-  std::printf("%-14s plain %7.1f MLUPS   PSM (all cells covered) %7.1f MLUPS   cost per covered cell %.2fx (median of 5 chunk ratios)\n",
-              name, cells / tp[tp.size() / 2] * 1e-6, cells / tq[tq.size() / 2] * 1e-6, ratio[ratio.size() / 2]);
+  std::printf("%-14s plain %7.1f MLUPS   PSM (all cells covered, %.0f%% shared) %7.1f MLUPS   cost per covered cell %.2fx (median of 5 chunk ratios)\n",
+              name, cells / tp[tp.size() / 2] * 1e-6, 100.0 * double(nshared) / double(slot), cells / tq[tq.size() / 2] * 1e-6,
+              ratio[ratio.size() / 2]);
 }
 
 void coupled(int n, int steps, int np, double d_cells) {
@@ -116,9 +126,10 @@ void coupled(int n, int steps, int np, double d_cells) {
   const auto& t = cs.times();
   const double tot = t.total() - t0.total();
   auto pct = [&](double x, double x0) { return 100.0 * (x - x0) / tot; };
-  std::printf("coupled step: %d^3 cells, %zu particles (d = %.0f cells), %zu covered cells (%.1f%%), %d DEM sub-steps\n", n,
-              sys.particles().size(), d_cells, cs.psm().stats().covered_cells,
-              100.0 * cs.psm().stats().covered_cells / double(f.fluid_cells()), cs.substeps());
+  const auto& ps = cs.psm().stats();
+  std::printf("coupled step: %d^3 cells, %zu particles (d = %.0f cells), %zu covered cells (%.1f%%, %.1f%% of them shared), %d DEM sub-steps\n",
+              n, sys.particles().size(), d_cells, ps.covered_cells, 100.0 * ps.covered_cells / double(f.fluid_cells()),
+              100.0 * ps.mixed_cells / double(std::max<std::size_t>(ps.covered_cells, 1)), cs.substeps());
   std::printf("  %.2f ms per step: fluid (plain + PSM) %.1f%%, coverage %.1f%%, forces %.1f%%, DEM %.1f%%, fines %.1f%%\n",
               1e3 * wall / steps, pct(t.fluid, t0.fluid), pct(t.coverage, t0.coverage), pct(t.forces, t0.forces),
               pct(t.dem, t0.dem), pct(t.fines, t0.fines));
@@ -138,9 +149,10 @@ int main(int argc, char** argv) {
   print_load("before");
   std::printf("bench_psm: %d threads\n", omp_get_max_threads());
   const std::string only = argc > 5 ? argv[5] : "all";
-  if (only == "all" || only == "trt") kernel_cost<double>(n, steps, lbm::CollisionModel::trt, "double TRT");
-  if (only == "all" || only == "bgk") kernel_cost<double>(n, steps, lbm::CollisionModel::bgk, "double BGK");
-  if (only == "all" || only == "float") kernel_cost<float>(n, steps, lbm::CollisionModel::trt, "float TRT");
+  const double shared = argc > 6 ? std::atof(argv[6]) : 0.1;
+  if (only == "all" || only == "trt") kernel_cost<double>(n, steps, lbm::CollisionModel::trt, "double TRT", shared);
+  if (only == "all" || only == "bgk") kernel_cost<double>(n, steps, lbm::CollisionModel::bgk, "double BGK", shared);
+  if (only == "all" || only == "float") kernel_cost<float>(n, steps, lbm::CollisionModel::trt, "float TRT", shared);
   if (only == "all" || only == "coupled") coupled(n, steps, np, d);
   print_load("after");
   return 0;

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "coupling/psm/overlap.hpp"
+#include "lbm/simd.hpp"
 
 namespace coupling::psm {
 
@@ -180,6 +181,15 @@ void PsmCouplerOf<S>::build(const dem::Particles& p) {
     cursor_.assign(by_slot_start_.begin(), by_slot_start_.end() - 1);
     for (std::size_t k = 0; k < contrib_.size(); ++k) by_slot_[cursor_[std::size_t(contrib_[k].slot)]++] = std::uint32_t(k);
   }
+  // cells shared by two or more contributions; EUU is written within W - 1 slots of them (the
+  // kernel forms it elsewhere: lbm/psm/psm_kernel.hpp, second_moments)
+  std::size_t mixed = 0;
+#pragma omp parallel for schedule(static) reduction(+ : mixed) if (slots > 4096)
+  for (std::size_t s = 0; s < slots; ++s) {
+    cov_.mixed[s] = std::uint8_t(by_slot_start_[s + 1] - by_slot_start_[s] > 1);
+    mixed += cov_.mixed[s];
+  }
+  constexpr std::size_t W = std::size_t(lbm::simd::Vec<S>::width);
   std::size_t capped = 0;
   double vol = 0.0;
 #pragma omp parallel for schedule(static) reduction(+ : capped, vol) if (slots > 4096)
@@ -205,7 +215,11 @@ void PsmCouplerOf<S>::build(const dem::Particles& p) {
     }
     cov_.E[s] = S(std::min(e, 1.0));
     for (int a = 0; a < 3; ++a) cov_.EU[a][s] = S(eu[a]);
-    for (int a = 0; a < 6; ++a) cov_.EUU[a][s] = S(euu[a]);
+    bool near_mixed = false;
+    for (std::size_t t = s >= W - 1 ? s - (W - 1) : 0; t < std::min(s + W, std::size_t(slots)); ++t)
+      near_mixed = near_mixed || cov_.mixed[t];
+    if (near_mixed)
+      for (int a = 0; a < 6; ++a) cov_.EUU[a][s] = S(euu[a]);
     cov_.q[s] = S(0);
     for (int a = 0; a < 3; ++a) cov_.m[a][s] = S(0);
     vol += std::min(e, 1.0);
@@ -213,6 +227,7 @@ void PsmCouplerOf<S>::build(const dem::Particles& p) {
   stats_.covered_cells = slots;
   stats_.contributions = contrib_.size();
   stats_.capped_cells = capped;
+  stats_.mixed_cells = mixed;
   stats_.solid_volume = vol;
 }
 

@@ -63,6 +63,7 @@ struct Contribution {
 
 struct CoverageStats {
   std::size_t covered_cells = 0, contributions = 0, capped_cells = 0;
+  std::size_t mixed_cells = 0;  // cells shared by two or more contributions
   double solid_volume = 0;  // sum of eps over cells, in cells (lattice volume)
 };
 

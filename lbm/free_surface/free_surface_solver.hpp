@@ -656,7 +656,7 @@ void FreeSurfaceSolver<T, Relax>::kernel(const Col& col) {
           for (; k + W <= k1; k += W) {
             const std::size_t q = base + k;
             if (slot_[q + W - 1] - slot_[q] != W - 1) break;
-            const fs::CoveredSlots<T> cs{in10, out4, slot_[q], nt_weighting};
+            const fs::CoveredSlots<T> cs{in10, cov->mixed.data(), out4, slot_[q], nt_weighting};
             if (stream && (q - aligned_cell) % W == 0) register_cells(q, W, std::true_type{}, std::true_type{}, &cs);
             else register_cells(q, W, std::false_type{}, std::true_type{}, &cs);
             done = true;
@@ -751,7 +751,7 @@ void FreeSurfaceSolver<T, Relax>::kernel(const Col& col) {
           psm::CellSolid<T> sol;
           sol.E = T(cov->E[sl]);
           for (int a = 0; a < 3; ++a) sol.EU[a] = T(cov->EU[a][sl]);
-          for (int a = 0; a < 6; ++a) sol.EUU[a] = T(cov->EUU[a][sl]);
+          psm::second_moments(in10 + 4, sl, cov->mixed.data(), sol.E, sol.EU, sol.EUU);
           T post[Q];
           const T beta = psm::collide_cell(s, seq, drho, rho, u, F, omega, col_t, sol, post, nt_weighting);
           for (int i = 0; i < Q; ++i) out[i][cell] = post[i];

@@ -60,6 +60,7 @@ inline constexpr bool liquid_holds_mass = !std::is_same_v<T, double>;  // see ab
 template <class T>
 struct CoveredSlots {
   const T* const* in10;  // E, EU[3], EUU[6]
+  const std::uint8_t* mixed;
   T* const* out4;        // q, m[3]
   std::size_t slot;
   bool nt_weighting;
@@ -99,7 +100,8 @@ template <bool walls, bool stream, bool covered, class T, class Col, class Relax
   const V omega = relax(cell, s, seq, rho, u, F);
   if constexpr (covered) {
     V sol[10];
-    for_q<10>([&](auto a) __attribute__((always_inline)) { sol[a] = psm::load_slots<V>(cs->in10[a] + cs->slot); });
+    for_q<4>([&](auto a) __attribute__((always_inline)) { sol[a] = psm::load_slots<V>(cs->in10[a] + cs->slot); });
+    psm::second_moments(cs->in10 + 4, cs->slot, cs->mixed, sol[0], sol + 1, sol + 4);
     V omega_m = omega;
     if constexpr (std::is_same_v<Col, TRT>) omega_m = col.omega_minus(omega);
     const V beta = psm::solid_beta(sol[0], V(1) / omega - V(0.5), cs->nt_weighting);

@@ -32,7 +32,8 @@
 // and, for the common Newtonian case (BGK/TRT, constant rate, no force or a uniform acceleration),
 // the same formulas on registers of cells (simd::Vec) with the plain SIMD kernel's row loads,
 // prefetch and streaming stores (lbm/stream_collide_simd.hpp). Traffic per covered cell: the 38
-// population rows of the plain core plus 10 solid moments in and 4 numbers out.
+// population rows of the plain core plus 4 solid moments and a flag in (6 more where several
+// contributions share the cell) and 4 numbers out.
 #include <cstddef>
 #include <type_traits>
 
@@ -65,6 +66,45 @@ template <class U>
 [[gnu::always_inline]] inline U solid_beta(U E, U x, bool nt_weighting) {
   using simd::if_positive;
   return if_positive(E, nt_weighting ? x / ((U(1) - E) + x) : U(1));
+}
+
+// Slot data in and out of a cell (U = T) or a register of cells (U = simd::Vec<T>) of one span.
+template <class U, class S>
+[[gnu::always_inline]] inline U load_slots(const S* p) {
+  if constexpr (std::is_floating_point_v<U>) return U(*p);
+  else return U::load(p);
+}
+template <class U, class S>
+[[gnu::always_inline]] inline void store_slots(S* p, U x) {
+  if constexpr (std::is_floating_point_v<U>) *p = S(x);
+  else x.store(p);
+}
+
+// The second solid moments EUU (xx, yy, zz, xy, xz, yz) of a cell (U = T) or a register of cells
+// (U = simd::Vec<T>), given its E and EU; `euu` the 6 slot arrays and `mixed` the flags at its
+// slot. One contribution: EUU = eps u u = EU EU / E, formed here; two or more (mixed = 1): EUU as
+// stored, where it differs from EU EU / E by sum eps (u - ubar)^2. The coupler writes EUU at every
+// slot within W - 1 of a mixed one (W = simd::Vec<T>::width), so a register with a mixed lane
+// reads all its lanes, and the others read none of the 6 streams.
+template <class U, class S>
+[[gnu::always_inline]] inline void second_moments(const S* const* euu, std::size_t k, const std::uint8_t* mixed, U E,
+                                                  const U* EU, U* EUU) {
+  bool stored;
+  if constexpr (std::is_floating_point_v<U>) stored = mixed[k] != 0;
+  else stored = simd::any_lane_byte<typename U::value_type>(mixed + k);
+  if (stored) {
+    for (int a = 0; a < 6; ++a) EUU[a] = load_slots<U>(euu[a] + k);
+    return;
+  }
+  using simd::if_positive;
+  const U inv = if_positive(E, U(1) / E);
+  const U ub[3] = {EU[0] * inv, EU[1] * inv, EU[2] * inv};
+  EUU[0] = EU[0] * ub[0];
+  EUU[1] = EU[1] * ub[1];
+  EUU[2] = EU[2] * ub[2];
+  EUU[3] = EU[0] * ub[1];
+  EUU[4] = EU[0] * ub[2];
+  EUU[5] = EU[1] * ub[2];
 }
 
 // The PSM update of one cell (U = T) or a register of cells (U = simd::Vec<T>), in place on the
@@ -111,6 +151,7 @@ void stream_collide_psm_generic(const Grid& g, const Populations<T>& src, Popula
   const T* EU[3] = {cov.EU[0].data(), cov.EU[1].data(), cov.EU[2].data()};
   const T* EUU[6];
   for (int a = 0; a < 6; ++a) EUU[a] = cov.EUU[a].data();
+  const std::uint8_t* mixed = cov.mixed.data();
   T* q = cov.q.data();
   T* m[3] = {cov.m[0].data(), cov.m[1].data(), cov.m[2].data()};
   const bool nt_weighting = cov.weighting == Weighting::noble_torczynski;
@@ -151,7 +192,7 @@ void stream_collide_psm_generic(const Grid& g, const Populations<T>& src, Popula
         CellSolid<T> sol;
         sol.E = T(E[sl]);
         for (int a = 0; a < 3; ++a) sol.EU[a] = T(EU[a][sl]);
-        for (int a = 0; a < 6; ++a) sol.EUU[a] = T(EUU[a][sl]);
+        second_moments(EUU, sl, mixed, sol.E, sol.EU, sol.EUU);
         force_t(cell, rho, F);
         const T inv_rho = T(1) / rho;
         u[0] = (j[0] + T(0.5) * F[0]) * inv_rho;
@@ -169,23 +210,12 @@ void stream_collide_psm_generic(const Grid& g, const Populations<T>& src, Popula
   }
 }
 
-// Slot data in and out of a cell (U = T) or a register of cells (U = simd::Vec<T>) of one span.
-template <class U, class S>
-[[gnu::always_inline]] inline U load_slots(const S* p) {
-  if constexpr (std::is_floating_point_v<U>) return U(*p);
-  else return U::load(p);
-}
-template <class U, class S>
-[[gnu::always_inline]] inline void store_slots(S* p, U x) {
-  if constexpr (std::is_floating_point_v<U>) *p = S(x);
-  else x.store(p);
-}
-
 // Pull, PSM-update and store the cells k (one, or a register's width) of a covered span: rows as in
-// lbm::pull_update, the slot arrays of the span's first cell in `in10` (E, EU, EUU) and `out4` (q, m).
+// lbm::pull_update, the slot arrays of the span's first cell in `in10` (E, EU, EUU), `mixed` and
+// `out4` (q, m).
 template <Store mode, class T, class Collision, class Force>
 [[gnu::flatten]] inline void pull_update_psm(const T* const* rin, T* const* rout, const T* const* in10,
-                                             T* const* out4, std::size_t k, std::size_t cell,
+                                             const std::uint8_t* mixed, T* const* out4, std::size_t k, std::size_t cell,
                                              const FixedRates<T, Collision>& r, T x, bool nt, const Force& force) {
   using namespace d3q19;
   using U = std::conditional_t<mode == Store::scalar, T, simd::Vec<T>>;
@@ -194,7 +224,8 @@ template <Store mode, class T, class Collision, class Force>
     if constexpr (mode == Store::scalar) s[i] = rin[i][k];
     else s[i] = U::load(rin[i] + k);
   });
-  for_q<10>([&](auto a) __attribute__((always_inline)) { sol[a] = load_slots<U>(in10[a] + k); });
+  for_q<4>([&](auto a) __attribute__((always_inline)) { sol[a] = load_slots<U>(in10[a] + k); });
+  second_moments(in10 + 4, k, mixed, sol[0], sol + 1, sol + 4);
   moments(s, drho, j);
   const U rho = U(1) + drho;
   const U inv_rho = U(1) / rho;
@@ -227,6 +258,7 @@ void stream_collide_psm_spans(const Grid& g, const Populations<T>& src, Populati
   const T* in10[10] = {cov.E.data(),      cov.EU[0].data(),  cov.EU[1].data(),  cov.EU[2].data(),  cov.EUU[0].data(),
                             cov.EUU[1].data(), cov.EUU[2].data(), cov.EUU[3].data(), cov.EUU[4].data(), cov.EUU[5].data()};
   T* out4[4] = {cov.q.data(), cov.m[0].data(), cov.m[1].data(), cov.m[2].data()};
+  const std::uint8_t* mixed = cov.mixed.data();
 #pragma omp parallel if (cov.slots > 2048)
   {
     const FixedRates<T, Collision> rates(col, omega);
@@ -248,18 +280,19 @@ void stream_collide_psm_spans(const Grid& g, const Populations<T>& src, Populati
       }
       for (int a = 0; a < 10; ++a) rsin[a] = in10[a] + slot0;
       for (int a = 0; a < 4; ++a) rsout[a] = out4[a] + slot0;
+      const std::uint8_t* rmixed = mixed + slot0;
       const T* rpf[Q];  // prefetch of the source rows kAhead spans on (as lbm::stream_collide_spans)
       const std::size_t ahead = sp + kAhead < nspans ? spans[sp + kAhead].start : base;
       for (int i = 0; i < Q; ++i) rpf[i] = src[i] + (std::ptrdiff_t(ahead) + pull[i]);
       std::size_t k = 0;
       if constexpr (streaming)  // scalar head up to alignment
         for (; k < n && !simd::aligned(rout[0] + k, align); ++k)
-          pull_update_psm<Store::scalar>(rin, rout, rsin, rsout, k, base + k, rates, x, nt, force_t);
+          pull_update_psm<Store::scalar>(rin, rout, rsin, rmixed, rsout, k, base + k, rates, x, nt, force_t);
       for (; k + W <= n; k += W) {
         for_q<Q>([&](auto i) __attribute__((always_inline)) { __builtin_prefetch(rpf[i] + k, 0, 3); });
-        pull_update_psm<mode>(rin, rout, rsin, rsout, k, base + k, rates, x, nt, force_t);
+        pull_update_psm<mode>(rin, rout, rsin, rmixed, rsout, k, base + k, rates, x, nt, force_t);
       }
-      for (; k < n; ++k) pull_update_psm<Store::scalar>(rin, rout, rsin, rsout, k, base + k, rates, x, nt, force_t);
+      for (; k < n; ++k) pull_update_psm<Store::scalar>(rin, rout, rsin, rmixed, rsout, k, base + k, rates, x, nt, force_t);
     }
     if constexpr (streaming) stream_fence();
   }

@@ -4,7 +4,9 @@
 // per covered cell ("slot"), the moments of its solid contributions s (lattice units)
 //   E   = sum_s eps_s                      (total solid fraction, capped at 1: Owen et al. 2011),
 //   EU  = sum_s eps_s u_s                  (3 components),
-//   EUU = sum_s eps_s u_s u_s              (6: xx, yy, zz, xy, xz, yz),
+//   EUU = sum_s eps_s u_s u_s              (6: xx, yy, zz, xy, xz, yz), written only for the cells
+//         with two or more contributions (mixed = 1); for one it is EU EU / E exactly, and the kernel
+//         forms it so (psm::second_moments: 6 of the 10 input streams saved),
 // and splits the static fluid spans into `uncovered` (run by the plain kernel, unchanged) and
 // `covered` spans (run by the PSM kernel). The weights B_s of Noble & Torczynski (1998) are formed
 // in the kernel from E and the cell's own tau of this step (so rheology/LES stay fresh):
@@ -51,7 +53,8 @@ struct SolidCoverageOf {
   // inputs per slot
   std::vector<S> E;
   std::vector<S> EU[3];
-  std::vector<S> EUU[6];
+  std::vector<S> EUU[6];               // read only where mixed = 1
+  std::vector<std::uint8_t> mixed;     // 1: two or more contributions share the cell
   // outputs per slot, written by the PSM kernel
   std::vector<S> q;
   std::vector<S> m[3];   // (B/E) rho u - F: F the cell's body-force density (the buoyancy term)
@@ -65,6 +68,7 @@ struct SolidCoverageOf {
     q.resize(cap);
     for (auto& a : EU) a.resize(cap);
     for (auto& a : EUU) a.resize(cap);
+    mixed.resize(cap);
     for (auto& a : m) a.resize(cap);
   }
 };
