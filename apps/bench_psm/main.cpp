@@ -47,7 +47,8 @@ void kernel_cost(int n, int steps, lbm::CollisionModel model, const char* name, 
   const double cells = double(f.fluid_cells());
   const double t_plain = median_step(f, steps);
   // every cell covered (E = 0.4, a moving solid): the PSM kernel over the whole box; a share
-  // `shared` of the cells (spread evenly) holds two contributions of 0.2 at different velocities
+  // `shared` of the cells holds two contributions of 0.2 at different velocities, in runs of 8
+  // consecutive cells (as where a row crosses a contact)
   lbm::psm::SolidCoverageOf<T> cov;
   std::uint32_t slot = 0;
   for (const auto& sp : f.fluid_spans()) {
@@ -57,7 +58,7 @@ void kernel_cost(int n, int steps, lbm::CollisionModel model, const char* name, 
   cov.resize(slot);
   std::size_t nshared = 0;
   for (std::size_t s = 0; s < slot; ++s) {
-    const bool two = double(nshared) < shared * double(s + 1);
+    const bool two = double(nshared) < shared * double(s / 8 * 8 + 8);
     nshared += two;
     const double v[2][3] = {{0.01, -0.02, 0.005}, {two ? -0.01 : 0.01, -0.02, two ? 0.015 : 0.005}};
     cov.E[s] = 0.4;

@@ -181,8 +181,8 @@ void PsmCouplerOf<S>::build(const dem::Particles& p) {
     cursor_.assign(by_slot_start_.begin(), by_slot_start_.end() - 1);
     for (std::size_t k = 0; k < contrib_.size(); ++k) by_slot_[cursor_[std::size_t(contrib_[k].slot)]++] = std::uint32_t(k);
   }
-  // cells shared by two or more contributions; EUU is written within W - 1 slots of them (the
-  // kernel forms it elsewhere: lbm/psm/psm_kernel.hpp, second_moments)
+  // cells shared by two or more contributions; double: EUU is written within W - 1 slots of them
+  // (the kernel forms it elsewhere: lbm/psm/psm_kernel.hpp, second_moments), float: everywhere
   std::size_t mixed = 0;
 #pragma omp parallel for schedule(static) reduction(+ : mixed) if (slots > 4096)
   for (std::size_t s = 0; s < slots; ++s) {
@@ -215,9 +215,9 @@ void PsmCouplerOf<S>::build(const dem::Particles& p) {
     }
     cov_.E[s] = S(std::min(e, 1.0));
     for (int a = 0; a < 3; ++a) cov_.EU[a][s] = S(eu[a]);
-    bool near_mixed = false;
-    for (std::size_t t = s >= W - 1 ? s - (W - 1) : 0; t < std::min(s + W, std::size_t(slots)); ++t)
-      near_mixed = near_mixed || cov_.mixed[t];
+    bool near_mixed = !lbm::psm::forms_single_second_moments<S>;
+    for (std::size_t t = s >= W - 1 ? s - (W - 1) : 0; !near_mixed && t < std::min(s + W, std::size_t(slots)); ++t)
+      near_mixed = cov_.mixed[t] != 0;
     if (near_mixed)
       for (int a = 0; a < 6; ++a) cov_.EUU[a][s] = S(euu[a]);
     cov_.q[s] = S(0);

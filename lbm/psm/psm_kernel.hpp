@@ -85,12 +85,14 @@ template <class U, class S>
 // slot. One contribution: EUU = eps u u = EU EU / E, formed here; two or more (mixed = 1): EUU as
 // stored, where it differs from EU EU / E by sum eps (u - ubar)^2. The coupler writes EUU at every
 // slot within W - 1 of a mixed one (W = simd::Vec<T>::width), so a register with a mixed lane
-// reads all its lanes, and the others read none of the 6 streams.
+// reads all its lanes, and the others read none of the 6 streams. Float slots: read everywhere
+// (forms_single_second_moments, lbm/psm/solid_coverage.hpp).
 template <class U, class S>
 [[gnu::always_inline]] inline void second_moments(const S* const* euu, std::size_t k, const std::uint8_t* mixed, U E,
                                                   const U* EU, U* EUU) {
   bool stored;
-  if constexpr (std::is_floating_point_v<U>) stored = mixed[k] != 0;
+  if constexpr (!forms_single_second_moments<S>) stored = true;
+  else if constexpr (std::is_floating_point_v<U>) stored = mixed[k] != 0;
   else stored = simd::any_lane_byte<typename U::value_type>(mixed + k);
   if (stored) {
     for (int a = 0; a < 6; ++a) EUU[a] = load_slots<U>(euu[a] + k);

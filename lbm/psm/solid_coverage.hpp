@@ -4,9 +4,9 @@
 // per covered cell ("slot"), the moments of its solid contributions s (lattice units)
 //   E   = sum_s eps_s                      (total solid fraction, capped at 1: Owen et al. 2011),
 //   EU  = sum_s eps_s u_s                  (3 components),
-//   EUU = sum_s eps_s u_s u_s              (6: xx, yy, zz, xy, xz, yz), written only for the cells
-//         with two or more contributions (mixed = 1); for one it is EU EU / E exactly, and the kernel
-//         forms it so (psm::second_moments: 6 of the 10 input streams saved),
+//   EUU = sum_s eps_s u_s u_s              (6: xx, yy, zz, xy, xz, yz); for a cell with one
+//         contribution it is EU EU / E exactly, and double kernels form it so (psm::second_moments:
+//         6 of the 10 input streams saved), reading it only near cells with two or more (mixed = 1),
 // and splits the static fluid spans into `uncovered` (run by the plain kernel, unchanged) and
 // `covered` spans (run by the PSM kernel). The weights B_s of Noble & Torczynski (1998) are formed
 // in the kernel from E and the cell's own tau of this step (so rheology/LES stay fresh):
@@ -21,6 +21,7 @@
 // All arrays are SoA and sized by the builder; nothing is allocated by the kernel.
 #include <cstddef>
 #include <cstdint>
+#include <type_traits>
 #include <vector>
 
 #include "lbm/stream_collide.hpp"
@@ -43,6 +44,13 @@ enum class Weighting { solid_fraction, noble_torczynski };
 // S: the type of the per-slot numbers, the population type of the solver the coverage is attached
 // to (float slots for float populations: a covered cell then moves 56 bytes of solid data instead of
 // 112, against 152 of populations; docs/performance.md).
+// Whether the kernel forms EUU = EU EU / E for single-contribution cells rather than read it: in
+// double it saves 48 of the ~430 bytes a covered cell moves (bench_psm, TRT, 2 threads: 1.56x ->
+// 1.44x of the plain core); the float kernel is less bound by memory and gained nothing from it
+// (1.28x -> 1.31x, medians of 4 alternating runs), so float reads EUU everywhere.
+template <class S>
+inline constexpr bool forms_single_second_moments = std::is_same_v<S, double>;
+
 template <class S>
 struct SolidCoverageOf {
   using value_type = S;
@@ -53,7 +61,7 @@ struct SolidCoverageOf {
   // inputs per slot
   std::vector<S> E;
   std::vector<S> EU[3];
-  std::vector<S> EUU[6];               // read only where mixed = 1
+  std::vector<S> EUU[6];               // double: read only near mixed = 1
   std::vector<std::uint8_t> mixed;     // 1: two or more contributions share the cell
   // outputs per slot, written by the PSM kernel
   std::vector<S> q;

@@ -9,6 +9,8 @@
 //    generic kernel: LES), and stays finite;
 //  - forming EUU also for the shared cells (flags cleared) changes the flow well beyond round-off,
 //    so the test sees whether the shared cells' moments are read.
+// Float slots are read everywhere (lbm/psm/solid_coverage.hpp, forms_single_second_moments): the
+// coupler writes every slot, and clearing the flags changes nothing.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -79,14 +81,18 @@ void expect_formed_equals_stored(const lbm::FluidParams& fp, double round_off, d
   EXPECT_EQ(sc.coupler->stats().mixed_cells, mixed);
   ASSERT_GT(mixed, 20u);            // the pair does share a lens of cells
   ASSERT_LT(mixed, slots / 4);      // and most cells have one contribution
+  constexpr bool forms = lbm::psm::forms_single_second_moments<T>;
   for (std::size_t s = 0; s < slots; ++s) {
-    bool near = false;
+    bool near = !forms;
     for (std::size_t t = s >= W - 1 ? s - (W - 1) : 0; t < std::min(s + W, slots); ++t) near = near || cov.mixed[t];
     if (!near) continue;
     ++checked;
     for (int a = 0; a < 6; ++a) EXPECT_NEAR(double(cov.EUU[a][s]), euu[s][a], 4 * std::numeric_limits<T>::epsilon() * 1e-2) << s;
   }
   EXPECT_GT(checked, mixed);
+  if (!forms) {
+    EXPECT_EQ(checked, slots);
+  }
 
   lbm::psm::SolidCoverageOf<T> exact = cov, formed;
   for (std::size_t s = 0; s < slots; ++s) {
@@ -120,7 +126,11 @@ void expect_formed_equals_stored(const lbm::FluidParams& fp, double round_off, d
   std::printf("[second moments] %zu slots, %zu shared, %zu read: as built vs exact %.2e, all formed vs exact %.2e\n", slots,
               mixed, checked, dAB, dCB);
   EXPECT_LT(dAB, round_off);
-  EXPECT_GT(dCB, visible);
+  if (forms) {
+    EXPECT_GT(dCB, visible);
+  } else {
+    EXPECT_LT(dCB, round_off);
+  }
 }
 
 }  // namespace
@@ -139,9 +149,9 @@ TEST(PsmSecondMoments, GenericKernelFormsSingleAndReadsSharedDouble) {
   expect_formed_equals_stored<double>(fp, 1e-15, 1e-7);
 }
 
-TEST(PsmSecondMoments, RegisterKernelFormsSingleAndReadsSharedFloat) {
+TEST(PsmSecondMoments, FloatSlotsAreReadEverywhere) {
   lbm::FluidParams fp;
   fp.tau = 0.8;
   fp.gravity = {0, 0, -1e-5};
-  expect_formed_equals_stored<float>(fp, 2e-7, 1e-5);
+  expect_formed_equals_stored<float>(fp, 1e-9, 0.0);
 }
