@@ -1,5 +1,6 @@
 #include "coupling/fines/fines_model.hpp"
 
+#include <algorithm>
 #include <stdexcept>
 
 #include "coupling/psm/overlap.hpp"
@@ -26,6 +27,23 @@ FinesModel::FinesModel(const lbm::Geometry& geometry, const std::vector<lbm::Spa
     vnew_.assign(grid_.cells(), 0.0);
     scale_.assign(grid_.cells(), 0.0);
     mark_.assign(grid_.cells(), 0);
+    bulk_.assign(grid_.cells(), 0);
+    std::ptrdiff_t off[lbm::d3q19::Q], lo = 0, hi = 0;
+    for (int i = 0; i < lbm::d3q19::Q; ++i) {
+      const auto& c = lbm::d3q19::c[i];
+      off[i] = grid_.offset(c[0], c[1], c[2]);
+      lo = std::min(lo, off[i]);
+      hi = std::max(hi, off[i]);
+    }
+    off_min_ = std::size_t(-lo);
+    off_max_ = std::size_t(hi);
+    for (const auto& sp : spans_)
+      for (std::uint32_t k = 0; k < sp.length; ++k) {
+        const std::size_t cell = sp.start + k;
+        bool all = geo_.wall(cell) == lbm::Geometry::kFluid;
+        for (int i = 1; i < lbm::d3q19::Q && all; ++i) all = geo_.wall(std::size_t(std::ptrdiff_t(cell) + off[i])) == lbm::Geometry::kFluid;
+        bulk_[cell] = all;
+      }
   }
 }
 

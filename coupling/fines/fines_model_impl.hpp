@@ -10,13 +10,18 @@
 namespace coupling::fines {
 
 // Hooks a fluid may offer (the free surface does, lbm/free_surface/free_surface_solver.hpp); the
-// plain core's defaults: every link carries its full mass flux, a cell's mass is the sum of its
-// populations, every cell holds fluid and all of its volume is fluid.
+// plain core's defaults: every link carries its full mass flux (link_weight 1, full_links), a
+// cell's mass is the sum of its populations, every cell holds fluid and all of its volume is fluid.
 namespace hooks {
 template <class Fluid>
 double link_weight(const Fluid& f, std::size_t cell, std::size_t nb) {
   if constexpr (requires { f.link_weight(cell, nb); }) return f.link_weight(cell, nb);
   else return 1.0;
+}
+template <class Fluid>
+bool full_links(const Fluid& f, std::size_t cell) {
+  if constexpr (requires { f.full_links(cell); }) return f.full_links(cell);
+  else return true;
 }
 template <class Fluid>
 double cell_mass(const Fluid& f, std::size_t cell) {
@@ -137,22 +142,32 @@ void FinesModel::transport(Fluid& fluid) {
   // cell, against 36 population reads per listed cell), so that both passes below walk the
   // population arrays forwards like the fluid kernel. Only these cells can change this step; the
   // rest of the domain costs nothing.
+  // A bulk cell (bulk_: its 18 neighbours are interior fluid cells, static) skips the wall and
+  // periodic lookups; with full links too (a liquid cell) also the link weights.
   touched_.clear();
   std::size_t lo = mark_.size(), hi = 0;
-  auto touch = [&](std::size_t cell) {
-    mark_[cell] = 1;
+  const std::uint8_t* bulk = bulk_.data();
+  std::uint8_t* mark = mark_.data();
+  for (const std::size_t cell : holders_) {
+    mark[cell] = 1;
+    if (bulk[cell]) {
+      for (int i = 1; i < Q; ++i) mark[cell + off[i]] = 1;
+      lo = std::min(lo, cell - off_min_);
+      hi = std::max(hi, cell + off_max_);
+      continue;
+    }
     lo = std::min(lo, cell);
     hi = std::max(hi, cell);
-  };
-  for (const std::size_t cell : holders_) {
-    touch(cell);
     for (int i = 1; i < Q; ++i) {
       const std::ptrdiff_t n = resolve(cell + off[i]);
-      if (n >= 0) touch(std::size_t(n));
+      if (n < 0) continue;
+      mark[n] = 1;
+      lo = std::min(lo, std::size_t(n));
+      hi = std::max(hi, std::size_t(n));
     }
   }
   for (std::size_t cell = lo; cell <= hi && cell < mark_.size(); ++cell)
-    if (mark_[cell]) touched_.push_back(cell);
+    if (mark[cell]) touched_.push_back(cell);
   const std::size_t nt = touched_.size();
   constexpr int L = Q - 1;  // links per cell
   if (link_nb_.size() < nt * L) {
@@ -166,10 +181,18 @@ void FinesModel::transport(Fluid& fluid) {
 #pragma omp parallel for schedule(static) if (nt > 2048)
   for (std::size_t k = 0; k < nt; ++k) {
     const std::size_t cell = touched_[k];
-    for (int i = 1; i < Q; ++i) {
-      const std::ptrdiff_t n = resolve(cell + off[i]);
-      lnb[k * L + i - 1] = n;
-      lphi[k * L + i - 1] = n < 0 ? 0.0 : flux(cell, i, std::size_t(n));
+    if (bulk[cell] && hooks::full_links(fluid, cell)) {
+      for (int i = 1; i < Q; ++i) {
+        const std::size_t n = cell + off[i];
+        lnb[k * L + i - 1] = std::ptrdiff_t(n);
+        lphi[k * L + i - 1] = fluid.population(i, cell) - fluid.population(opp[i], n);
+      }
+    } else {
+      for (int i = 1; i < Q; ++i) {
+        const std::ptrdiff_t n = resolve(cell + off[i]);
+        lnb[k * L + i - 1] = n;
+        lphi[k * L + i - 1] = n < 0 ? 0.0 : flux(cell, i, std::size_t(n));
+      }
     }
     scale_[cell] = 0.0;
     if (!(vf_[cell] > 0.0)) continue;

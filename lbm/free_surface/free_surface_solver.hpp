@@ -213,6 +213,9 @@ class FreeSurfaceSolver {
     return ((a & (fs::kLiquid | fs::kInterface)) && (b & (fs::kLiquid | fs::kInterface))) ? 1.0 : 0.0;
   }
   double cell_mass(std::size_t cell) const { return mass(cell); }
+  // Whether every link of the cell to a non-wall neighbour has weight 1: a liquid cell (its
+  // neighbours hold fluid; between steps no liquid cell touches a gas cell, Koerner et al. 2005).
+  bool full_links(std::size_t cell) const { return (flags_[cell] & fs::kTypeMask) == fs::kLiquid; }
   bool holds_fluid(std::size_t cell) const { return (flags_[cell] & (fs::kLiquid | fs::kInterface)) != 0; }
   double fluid_share(std::size_t cell) const {
     const std::uint8_t a = flags_[cell] & fs::kTypeMask;
