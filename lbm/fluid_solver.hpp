@@ -53,6 +53,7 @@ class FluidSolver {
   double density(std::size_t cell) const;
   std::array<double, 3> velocity(std::size_t cell) const;
   double population(int i, std::size_t cell) const { return double(f_[i][cell]) + d3q19::w[i]; }
+  const Populations<T>& populations() const { return f_; }  // current, shifted (f - w)
   double total_mass() const;                     // sum of rho over fluid cells
   std::array<double, 3> total_momentum() const;  // sum of rho u over fluid cells
 

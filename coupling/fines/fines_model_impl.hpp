@@ -69,7 +69,8 @@ void FinesModel::update(const lbm::psm::SolidCoverageOf<S>& cov, Fluid& fluid) {
     }
   if (p_.mode == Mode::transport) {
     deposit_pending([&fluid](std::size_t c) { return hooks::holds_fluid(fluid, c); });
-    transport(fluid);
+    if constexpr (requires { fluid.populations(); }) transport(fluid);
+    else throw std::invalid_argument("fines: transport needs a fluid with populations (the lattice Boltzmann solvers)");
     return;
   }
   // seed (Fig. 1 of the paper, docs/fines.md): the region is every fluid cell of a coarse block
@@ -132,10 +133,13 @@ void FinesModel::transport(Fluid& fluid) {
     return -1;
   };
   // net mass flux x -> x + c_i of the coming streaming step (weighted like the free surface's
-  // mass exchange): phi_i = w (f_i(x) - f_ibar(x + c_i)), antisymmetric over the link
+  // mass exchange): phi_i = w (f_i(x) - f_ibar(x + c_i)), antisymmetric over the link, bit for bit
+  // (a - b = -(b - a); the shifted populations f - w have the same difference, w_i = w_ibar)
+  const auto& P = fluid.populations();
+  auto diff = [&P](std::size_t cell, int i, std::size_t n) { return double(P[i][cell]) - double(P[opp[i]][n]); };
   auto flux = [&](std::size_t cell, int i, std::size_t n) {
     const double w = hooks::link_weight(fluid, cell, n);
-    return w == 0.0 ? 0.0 : w * (fluid.population(i, cell) - fluid.population(opp[i], n));
+    return w == 0.0 ? 0.0 : w * diff(cell, i, n);
   };
   // Work list: the cells holding fines (holders_) and their fluid neighbours, each once, in memory
   // order: marked first, then collected by a scan of the marks over the marked range (a byte per
@@ -181,12 +185,8 @@ void FinesModel::transport(Fluid& fluid) {
 #pragma omp parallel for schedule(static) if (nt > 2048)
   for (std::size_t k = 0; k < nt; ++k) {
     const std::size_t cell = touched_[k];
-    if (bulk[cell] && hooks::full_links(fluid, cell)) {
-      for (int i = 1; i < Q; ++i) {
-        const std::size_t n = cell + off[i];
-        lnb[k * L + i - 1] = std::ptrdiff_t(n);
-        lphi[k * L + i - 1] = fluid.population(i, cell) - fluid.population(opp[i], n);
-      }
+    if (bulk[cell] && hooks::full_links(fluid, cell)) {  // neighbours cell + off (not stored)
+      for (int i = 1; i < Q; ++i) lphi[k * L + i - 1] = diff(cell, i, cell + off[i]);
     } else {
       for (int i = 1; i < Q; ++i) {
         const std::ptrdiff_t n = resolve(cell + off[i]);
@@ -210,11 +210,12 @@ void FinesModel::transport(Fluid& fluid) {
 #pragma omp parallel for schedule(static) if (nt > 2048)
   for (std::size_t k = 0; k < nt; ++k) {
     const std::size_t cell = touched_[k];
+    const bool fast = bulk[cell] && hooks::full_links(fluid, cell);
     double d = 0.0;
     for (int i = 0; i < L; ++i) {
       const double phi = lphi[k * L + i];
       if (phi > 0.0) d -= phi * scale_[cell];
-      else if (phi < 0.0) d += (-phi) * scale_[std::size_t(lnb[k * L + i])];
+      else if (phi < 0.0) d += (-phi) * scale_[fast ? cell + off[i + 1] : std::size_t(lnb[k * L + i])];
     }
     vnew_[cell] = vf_[cell] + d;
   }

@@ -162,6 +162,7 @@ class FreeSurfaceSolver {
     return {double(u_[0][cell]), double(u_[1][cell]), double(u_[2][cell])};
   }
   double population(int i, std::size_t cell) const { return double(f_[i][cell]) + d3q19::w[i]; }
+  const Populations<T>& populations() const { return f_; }  // current, shifted (f - w)
 
   double total_mass() const;       // sum of m over liquid+interface cells plus the pool
   double excess_in_flight() const { return pool_; }
