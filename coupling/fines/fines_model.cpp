@@ -24,7 +24,6 @@ FinesModel::FinesModel(const lbm::Geometry& geometry, const std::vector<lbm::Spa
     nbz_ = std::size_t((grid_.nz + b - 1) / b);
     block_on_.assign(nbx_ * nby_ * nbz_, 0);
   } else {
-    vnew_.assign(grid_.cells(), 0.0);
     scale_.assign(grid_.cells(), 0.0);
     mark_.assign(grid_.cells(), 0);
     bulk_.assign(grid_.cells(), 0);

@@ -112,7 +112,7 @@ class FinesModel {
   std::vector<double> vf_;             // fines volume per cell, in cell volumes
   std::vector<double> v_;              // fines fraction v per cell (Eq. 1) as last pushed
   std::vector<double> efrac_;          // solid fraction E of the last coverage, per cell
-  std::vector<double> vnew_, scale_;   // transport scratch (scale_ is 0 outside the work list)
+  std::vector<double> scale_;          // transport scratch (0 outside the work list)
   std::vector<std::size_t> holders_;   // transport: cells holding fines (vf != 0)
   std::vector<std::size_t> touched_;   // transport: this step's work list
   std::vector<std::uint8_t> mark_;     // transport: in the work list

@@ -206,7 +206,8 @@ void FinesModel::transport(Fluid& fluid) {
     scale_[cell] = conc * lim;  // fines per unit mass leaving the cell
   }
   // pass 2: each link's flux, the same value seen from both of its cells (exact antisymmetry);
-  // scale_ is 0 outside the touched cells (reset below), so untouched neighbours give nothing
+  // scale_ is 0 outside the touched cells (reset below), so untouched neighbours give nothing;
+  // then the cell's new fines volume and fraction (Eq. 1-3)
 #pragma omp parallel for schedule(static) if (nt > 2048)
   for (std::size_t k = 0; k < nt; ++k) {
     const std::size_t cell = touched_[k];
@@ -217,14 +218,12 @@ void FinesModel::transport(Fluid& fluid) {
       if (phi > 0.0) d -= phi * scale_[cell];
       else if (phi < 0.0) d += (-phi) * scale_[fast ? cell + off[i + 1] : std::size_t(lnb[k * L + i])];
     }
-    vnew_[cell] = vf_[cell] + d;
-  }
-  for (std::size_t k = 0; k < nt; ++k) {
-    const std::size_t cell = touched_[k];
-    const bool changed = vnew_[cell] != vf_[cell] || vf_[cell] > 0.0;
-    vf_[cell] = vnew_[cell];  // >= 0 by the limiter up to round-off (not clipped: exact totals)
-    if (changed) {
-      const double f = std::max(0.0, vf_[cell]), fl = (1.0 - efrac_[cell]) * hooks::fluid_share(fluid, cell);
+    // the new volume and its fraction pushed to the fluid in the same pass (a cell's update reads
+    // no other cell's vf_)
+    const double old = vf_[cell], now = old + d;
+    vf_[cell] = now;  // >= 0 by the limiter up to round-off (not clipped: exact totals)
+    if (now != old || old > 0.0) {
+      const double f = std::max(0.0, now), fl = (1.0 - efrac_[cell]) * hooks::fluid_share(fluid, cell);
       push(fluid, cell, f > 0.0 ? f / (f + fl) : 0.0);
     }
   }
