@@ -32,8 +32,8 @@
 // and, for the common Newtonian case (BGK/TRT, constant rate, no force or a uniform acceleration),
 // the same formulas on registers of cells (simd::Vec) with the plain SIMD kernel's row loads,
 // prefetch and streaming stores (lbm/stream_collide_simd.hpp). Traffic per covered cell: the 38
-// population rows of the plain core plus 4 solid moments and a flag in (6 more where several
-// contributions share the cell) and 4 numbers out.
+// population rows of the plain core plus 4 solid moments and a flag in (double: 6 more where
+// several contributions share the cell; float: always) and 4 numbers out.
 #include <cstddef>
 #include <type_traits>
 
