@@ -70,6 +70,7 @@ void kernel_cost(int n, int steps, lbm::CollisionModel model, const char* name, 
       for (int a = 0; a < 6; ++a) cov.EUU[a][s] += 0.2 * uu[a];
     }
   }
+  cov.read_everywhere_if_dense();  // as the coupler does
   // plain and PSM steps in alternating chunks of the same solver: the ratio is the median of the
   // chunk ratios, so that machine noise (and the state of the memory) hits both alike
   std::vector<double> tp{t_plain}, tq, ratio;

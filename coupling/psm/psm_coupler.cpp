@@ -181,8 +181,9 @@ void PsmCouplerOf<S>::build(const dem::Particles& p) {
     cursor_.assign(by_slot_start_.begin(), by_slot_start_.end() - 1);
     for (std::size_t k = 0; k < contrib_.size(); ++k) by_slot_[cursor_[std::size_t(contrib_[k].slot)]++] = std::uint32_t(k);
   }
-  // cells shared by two or more contributions; double: EUU is written within W - 1 slots of them
-  // (the kernel forms it elsewhere: lbm/psm/psm_kernel.hpp, second_moments), float: everywhere
+  // cells shared by two or more contributions (flag 1: the kernel reads EUU); double: EUU is written
+  // within W - 1 slots of a flag (the kernel forms it elsewhere: lbm/psm/psm_kernel.hpp,
+  // second_moments), float: everywhere
   std::size_t mixed = 0;
 #pragma omp parallel for schedule(static) reduction(+ : mixed) if (slots > 4096)
   for (std::size_t s = 0; s < slots; ++s) {
@@ -190,6 +191,7 @@ void PsmCouplerOf<S>::build(const dem::Particles& p) {
     mixed += cov_.mixed[s];
   }
   constexpr std::size_t W = std::size_t(lbm::simd::Vec<S>::width);
+  cov_.read_everywhere_if_dense();
   std::size_t capped = 0;
   double vol = 0.0;
 #pragma omp parallel for schedule(static) reduction(+ : capped, vol) if (slots > 4096)

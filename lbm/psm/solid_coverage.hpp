@@ -19,11 +19,13 @@
 // that s displaces handed back to s (buoyancy; lbm/psm/psm_kernel.hpp, docs/psm.md). F is folded
 // into m so the kernel writes 4 numbers per slot, not 7 (memory traffic: docs/performance.md).
 // All arrays are SoA and sized by the builder; nothing is allocated by the kernel.
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <type_traits>
 #include <vector>
 
+#include "lbm/simd.hpp"
 #include "lbm/stream_collide.hpp"
 
 namespace lbm::psm {
@@ -62,10 +64,29 @@ struct SolidCoverageOf {
   std::vector<S> E;
   std::vector<S> EU[3];
   std::vector<S> EUU[6];               // double: read only near mixed = 1
-  std::vector<std::uint8_t> mixed;     // 1: two or more contributions share the cell
+  std::vector<std::uint8_t> mixed;     // 1: read EUU (two or more contributions share the cell, or
+                                       // every cell where many are shared: psm_coupler.cpp)
   // outputs per slot, written by the PSM kernel
   std::vector<S> q;
   std::vector<S> m[3];   // (B/E) rho u - F: F the cell's body-force density (the buoyancy term)
+
+  // With `mixed` set for the shared cells: where more than half of the groups of W consecutive
+  // slots (a register's width of S) hold one, sets every flag, so the kernel reads EUU everywhere
+  // and its branch between reading and forming is always taken, not mispredicted at random
+  // (docs/performance.md, session 8). Float reads everywhere anyway.
+  void read_everywhere_if_dense() {
+    if constexpr (forms_single_second_moments<S>) {
+      constexpr std::size_t W = std::size_t(simd::Vec<S>::width);
+      std::size_t groups = 0, shared_groups = 0;
+      for (std::size_t s = 0; s < slots; s += W) {
+        bool any = false;
+        for (std::size_t t = s; t < std::min(s + W, slots) && !any; ++t) any = mixed[t] != 0;
+        ++groups;
+        shared_groups += any;
+      }
+      if (2 * shared_groups > groups) std::fill(mixed.begin(), mixed.begin() + std::ptrdiff_t(slots), std::uint8_t(1));
+    }
+  }
 
   // Grows the per-slot arrays to hold n slots (amortised: capacity is kept between steps).
   void resize(std::size_t n) {

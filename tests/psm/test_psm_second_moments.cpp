@@ -2,8 +2,9 @@
 // contribution the kernel forms EUU = EU EU / E (exact: eps u u = (eps u)(eps u)/eps), for a cell
 // shared by several it reads what the coupler stored. Checked on the coupler's own coverage of two
 // overlapping spinning spheres and an isolated one:
-//  - the coupler flags exactly the slots with two or more contributions and stores their sum
-//    eps u u at every slot within W - 1 of a flagged one (the slots a register may read);
+//  - the coupler flags exactly the slots with two or more contributions (all slots where more
+//    than half of the groups of W slots hold one) and stores their sum eps u u at every slot
+//    within W - 1 of a flagged one (the slots a register may read);
 //  - with the slots it does not write set to NaN, the flow is the one of a coverage that stores the
 //    exact EUU everywhere and reads it everywhere, to round-off (register kernel: TRT, gravity;
 //    generic kernel: LES), and stays finite;
@@ -32,11 +33,13 @@ struct SharedCells {
   std::vector<lbm::Span> spans;
   std::unique_ptr<coupling::psm::PsmCouplerOf<T>> coupler;
 
-  explicit SharedCells(const lbm::FluidParams& fp) {
-    // overlapping pair (a lens of cells with two contributions) and one sphere on its own
+  SharedCells(const lbm::FluidParams& fp, bool dense) {
+    // overlapping pair (a lens of cells with two contributions) and one sphere on its own; dense:
+    // the pair and the third nearly on top of each other (most cells shared)
+    const double x2 = dense ? 10.1 : 15.6, x3 = dense ? 9.0 : 23.0;
     dem->add_particle({at(units, 8.3, 10.1, 9.7), units.length_to_si(4.5), 0, false, {0.3, -0.1, 0.05}, {50.0, -20.0, 30.0}});
-    dem->add_particle({at(units, 15.6, 10.4, 10.2), units.length_to_si(4.2), 0, false, {-0.2, 0.25, 0.0}, {0.0, 40.0, -10.0}});
-    dem->add_particle({at(units, 23.0, 9.5, 10.5), units.length_to_si(3.0), 0, false, {0.1, 0.0, -0.2}, {30.0, 0.0, 0.0}});
+    dem->add_particle({at(units, x2, 10.4, 10.2), units.length_to_si(4.2), 0, false, {-0.2, 0.25, 0.0}, {0.0, 40.0, -10.0}});
+    dem->add_particle({at(units, x3, 9.5, 10.5), units.length_to_si(3.0), 0, false, {0.1, 0.0, -0.2}, {30.0, 0.0, 0.0}});
     lbm::FluidSolver<T> probe(geo, fp);
     spans = probe.fluid_spans();
     coupler = std::make_unique<coupling::psm::PsmCouplerOf<T>>(geo, spans, units);
@@ -65,26 +68,41 @@ struct SharedCells {
 // Max |f_A - f_B| over all populations and fluid cells, after `steps` steps of three solvers on the
 // coupler's coverage (A), the exact-everywhere one (B), and B with its flags cleared (C).
 template <class T>
-void expect_formed_equals_stored(const lbm::FluidParams& fp, double round_off, double visible) {
-  SharedCells<T> sc(fp);
+void expect_formed_equals_stored(const lbm::FluidParams& fp, double round_off, double visible, bool dense = false) {
+  SharedCells<T> sc(fp, dense);
   const auto& cov = sc.coupler->coverage();
   std::vector<std::array<double, 6>> euu;
   std::vector<int> count;
   sc.exact(euu, count);
   constexpr std::size_t W = std::size_t(lbm::simd::Vec<T>::width);
   const std::size_t slots = cov.slots;
-  std::size_t mixed = 0, checked = 0;
+  constexpr bool forms = lbm::psm::forms_single_second_moments<T>;
+  // flags: the shared cells, or all cells where more than half of the groups of W slots
+  // hold one (double)
+  std::size_t mixed = 0, checked = 0, groups = 0, shared_groups = 0;
+  for (std::size_t s = 0; s < slots; s += W) {
+    bool any = false;
+    for (std::size_t t = s; t < std::min(s + W, slots); ++t) any = any || count[t] > 1;
+    ++groups;
+    shared_groups += any;
+  }
+  const bool all_read = forms && 2 * shared_groups > groups;
+  EXPECT_EQ(all_read, dense && forms);
   for (std::size_t s = 0; s < slots; ++s) {
-    ASSERT_EQ(int(cov.mixed[s]), int(count[s] > 1)) << "slot " << s;
-    mixed += cov.mixed[s];
+    ASSERT_EQ(int(cov.mixed[s]), all_read ? 1 : int(count[s] > 1)) << "slot " << s;
+    mixed += count[s] > 1;
   }
   EXPECT_EQ(sc.coupler->stats().mixed_cells, mixed);
-  ASSERT_GT(mixed, 20u);            // the pair does share a lens of cells
-  ASSERT_LT(mixed, slots / 4);      // and most cells have one contribution
-  constexpr bool forms = lbm::psm::forms_single_second_moments<T>;
+  ASSERT_GT(mixed, 20u);  // the pair does share a lens of cells
+  if (!dense) {
+    ASSERT_LT(mixed, slots / 4);  // and most cells have one contribution
+  }
   for (std::size_t s = 0; s < slots; ++s) {
     bool near = !forms;
     for (std::size_t t = s >= W - 1 ? s - (W - 1) : 0; t < std::min(s + W, slots); ++t) near = near || cov.mixed[t];
+    if (all_read) {
+      EXPECT_TRUE(near);
+    }
     if (!near) continue;
     ++checked;
     for (int a = 0; a < 6; ++a) EXPECT_NEAR(double(cov.EUU[a][s]), euu[s][a], 4 * std::numeric_limits<T>::epsilon() * 1e-2) << s;
@@ -147,6 +165,13 @@ TEST(PsmSecondMoments, GenericKernelFormsSingleAndReadsSharedDouble) {
   fp.tau = 0.8;
   fp.rheology.smagorinsky = true;  // a relaxation provider: the generic PSM kernel
   expect_formed_equals_stored<double>(fp, 1e-15, 1e-7);
+}
+
+TEST(PsmSecondMoments, DenseSharingReadsEverywhere) {
+  lbm::FluidParams fp;
+  fp.tau = 0.8;
+  fp.gravity = {0, 0, -1e-5};
+  expect_formed_equals_stored<double>(fp, 1e-15, 1e-7, true);
 }
 
 TEST(PsmSecondMoments, FloatSlotsAreReadEverywhere) {
