@@ -3,6 +3,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <stdexcept>
 
@@ -44,13 +45,10 @@ void PsmCouplerOf<S>::build(const dem::Particles& p) {
   const int sub = prm_.subcells;
   const int nthreads = int(local_.size());
 
-  // 0. forget the last step's covered cells
-  for (std::size_t c : covered_cells_) {
-    slot_of_cell_[c] = -1;
-    const auto xyz = grid_.coords(c);
-    row_touched_[std::size_t(xyz[2]) * grid_.sy + std::size_t(xyz[1])] = 0;
-  }
+  // 0. forget the last step's covered cells and touched rows (a byte per row of the grid)
+  for (std::size_t c : covered_cells_) slot_of_cell_[c] = -1;
   covered_cells_.clear();
+  std::fill(row_touched_.begin(), row_touched_.end(), std::uint8_t(0));
 
   for (std::size_t i = 0; i < np; ++i)
     for (int a = 0; a < 3; ++a)
@@ -67,10 +65,12 @@ void PsmCouplerOf<S>::build(const dem::Particles& p) {
     for (std::size_t i = i0; i < i1; ++i) {
       const auto cx = to_lattice(p.x[i]);
       const double r = units_.length_to_lattice(p.radius[i]);
+      // the cells that a boundary sample can reach: a sub-cell centre p counts when |p - c| < r + h/2
+      // (overlap.hpp) and lies within 1/2 - h/2 of its cell centre, so |i - c| < r + 1/2 per axis
       int lo[3], hi[3];
       for (int a = 0; a < 3; ++a) {
-        lo[a] = int(std::floor(cx[a] - r - 0.5));
-        hi[a] = int(std::ceil(cx[a] + r + 0.5));
+        lo[a] = int(std::floor(cx[a] - r - 0.5)) + 1;
+        hi[a] = int(std::ceil(cx[a] + r + 0.5)) - 1;
         if (!periodic_[a]) { lo[a] = std::max(lo[a], 1); hi[a] = std::min(hi[a], n[a]); }
       }
       const dem::Vec3 v = p.v[i], w = p.omega[i];
@@ -97,6 +97,8 @@ void PsmCouplerOf<S>::build(const dem::Particles& p) {
         c.us[1] = units_.velocity_to_lattice(us.y);
         c.us[2] = units_.velocity_to_lattice(us.z);
         L.push_back(c);
+        // the cell's row holds a covered cell (the same byte may be set by several threads)
+        std::atomic_ref<std::uint8_t>(row_touched_[std::size_t(q[2]) * grid_.sy + std::size_t(q[1])]).store(1, std::memory_order_relaxed);
         return true;
       };
       if (r <= prm_.cic_radius) {
@@ -133,13 +135,11 @@ void PsmCouplerOf<S>::build(const dem::Particles& p) {
   for (const auto& c : contrib_) ++pstart_[c.particle + 1];
   for (std::size_t i = 0; i < np; ++i) pstart_[i + 1] += pstart_[i];
 
-  // 2. mark covered cells and the rows that hold them
+  // 2. mark covered cells (their rows are marked in 1)
   for (const auto& c : contrib_) {
     if (slot_of_cell_[c.cell] == -1) {
       slot_of_cell_[c.cell] = -2;
       covered_cells_.push_back(c.cell);
-      const auto xyz = grid_.coords(c.cell);
-      row_touched_[std::size_t(xyz[2]) * grid_.sy + std::size_t(xyz[1])] = 1;
     }
   }
 
@@ -148,8 +148,7 @@ void PsmCouplerOf<S>::build(const dem::Particles& p) {
   cov_.covered.clear();
   std::uint32_t slots = 0;
   for (const auto& sp : spans_) {
-    const auto xyz = grid_.coords(sp.start);
-    if (!row_touched_[std::size_t(xyz[2]) * grid_.sy + std::size_t(xyz[1])]) {
+    if (!row_touched_[sp.start / grid_.sx]) {  // row z sy + y of a cell: its index / sx
       cov_.uncovered.push_back(sp);
       continue;
     }

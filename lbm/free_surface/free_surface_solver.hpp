@@ -757,7 +757,7 @@ void FreeSurfaceSolver<T, Relax>::kernel(const Col& col) {
           for (int a = 0; a < 3; ++a) sol.EU[a] = T(cov->EU[a][sl]);
           psm::second_moments(in10 + 4, sl, cov->mixed.data(), sol.E, sol.EU, sol.EUU);
           T post[Q];
-          const T beta = psm::collide_cell(s, seq, drho, rho, u, F, omega, col_t, sol, post, nt_weighting);
+          const T beta = psm::collide_cell(s, drho, rho, u, F, omega, col_t, sol, post, nt_weighting);
           for (int i = 0; i < Q; ++i) out[i][cell] = post[i];
           const T phi = self_liquid ? T(1) : T(std::clamp(fill[cell], 0.0, 1.0));
           cov->q[sl] = phi * (beta * rho);

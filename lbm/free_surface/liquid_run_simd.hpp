@@ -96,7 +96,10 @@ template <bool walls, bool stream, bool covered, class T, class Col, class Relax
   for (int d = 0; d < 3; ++d) F[d] = rho * V(grav[d]);
   const V inv_rho = V(1) / rho;
   for (int d = 0; d < 3; ++d) u[d] = (j[d] + V(0.5) * F[d]) * inv_rho;
-  equilibrium_shifted(drho, rho, u, seq);
+  // the equilibrium serves the rate providers that read it (LES) and the full collision below;
+  // a fixed rate takes the pair forms, which need none
+  constexpr bool fixed_rate = std::is_same_v<Relax, ConstantOmega<T>>;
+  if constexpr (!fixed_rate) equilibrium_shifted(drho, rho, u, seq);
   const V omega = relax(cell, s, seq, rho, u, F);
   if constexpr (covered) {
     V sol[10];
@@ -109,7 +112,7 @@ template <bool walls, bool stream, bool covered, class T, class Col, class Relax
     const V q = beta * rho;
     psm::store_slots(cs->out4[0] + cs->slot, q);
     for (int a = 0; a < 3; ++a) psm::store_slots(cs->out4[1 + a] + cs->slot, q * u[a] - F[a]);
-  } else if constexpr (std::is_same_v<Relax, ConstantOmega<T>>) {
+  } else if constexpr (fixed_rate) {
     // fixed rate: the pair form without the equilibrium (lbm/pair_collide.hpp), as the plain core
     V omega_m = omega;
     if constexpr (std::is_same_v<Col, TRT>) omega_m = col.omega_minus(omega);

@@ -130,7 +130,7 @@ template <bool forced, class U>
 // body-force density, `omega` = 1/tau+ of this cell; u is the Guo-shifted velocity. Writes the
 // post-collision populations to `out` and returns beta = B/E (0 when E = 0).
 template <class T, class Col>
-inline T collide_cell(const T* s, const T* /*seq*/, T drho, T rho, const T* u, const T* F, T omega, const Col& col,
+inline T collide_cell(const T* s, T drho, T rho, const T* u, const T* F, T omega, const Col& col,
                       const CellSolid<T>& sol, T* out, bool nt_weighting = false) {
   T omega_m = omega;
   if constexpr (std::is_same_v<Col, TRT>) omega_m = col.omega_minus(omega);
@@ -202,7 +202,7 @@ void stream_collide_psm_generic(const Grid& g, const Populations<T>& src, Popula
         u[2] = (j[2] + T(0.5) * F[2]) * inv_rho;
         equilibrium_shifted(drho, rho, u, seq);
         const T omega = relax_t(cell, s, seq, rho, u, F);
-        const T beta = collide_cell(s, seq, drho, rho, u, F, omega, col_t, sol, post, nt);
+        const T beta = collide_cell(s, drho, rho, u, F, omega, col_t, sol, post, nt);
 #pragma GCC unroll 19
         for (int i = 0; i < Q; ++i) row_out[i][k] = post[i];
         q[sl] = beta * rho;

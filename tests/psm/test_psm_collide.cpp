@@ -65,7 +65,7 @@ void expect_plain_when_uncovered(const Col& col) {
     for (int i = 0; i < Q; ++i) plain[i] = c.s[i];
     col.collide(plain, seq, omega, c.u, c.F);
     psm::CellSolid<double> none{0.0, {0, 0, 0}, {0, 0, 0, 0, 0, 0}};
-    const double beta = psm::collide_cell(c.s, seq, c.drho, c.rho, c.u, c.F, omega, col, none, psm);
+    const double beta = psm::collide_cell(c.s, c.drho, c.rho, c.u, c.F, omega, col, none, psm);
     EXPECT_EQ(beta, 0.0);
     for (int i = 0; i < Q; ++i) EXPECT_NEAR(psm[i], plain[i], 1e-15) << "direction " << i;
   }
@@ -85,9 +85,8 @@ TEST(PsmCollide, MassConservedMomentumChangesByForcePlusSolidExchange) {
       const double eps[2] = {0.6 * U(rng), 0.3 * U(rng)};
       const double us[2][3] = {{0.03, -0.01, 0.02}, {-0.02, 0.04, 0.0}};
       const psm::CellSolid<double> sol = two_contributions(eps, us);
-      double seq[Q], out[Q];
-      equilibrium_shifted(c.drho, c.rho, c.u, seq);
-      const double beta = psm::collide_cell(c.s, seq, c.drho, c.rho, c.u, c.F, omega, TRT{}, sol, out, nt);
+      double out[Q];
+      const double beta = psm::collide_cell(c.s, c.drho, c.rho, c.u, c.F, omega, TRT{}, sol, out, nt);
       double m0 = 0, m1 = 0, j0[3] = {0, 0, 0}, j1[3] = {0, 0, 0};
       for (int i = 0; i < Q; ++i) {
         m0 += c.s[i];
@@ -126,7 +125,7 @@ TEST(PsmCollide, PartlyCoveredCellIsTheDefinitionTermByTerm) {
       for (int k = 0; k < 2; ++k) equilibrium_shifted(c.drho, c.rho, us[k], seq_s[k]);
       for (int i = 0; i < Q; ++i) plain[i] = c.s[i];
       TRT{}.collide(plain, seq, omega, c.u, c.F);
-      psm::collide_cell(c.s, seq, c.drho, c.rho, c.u, c.F, omega, TRT{}, sol, out, nt);
+      psm::collide_cell(c.s, c.drho, c.rho, c.u, c.F, omega, TRT{}, sol, out, nt);
       for (int i = 0; i < Q; ++i) {
         double expected = c.s[i] + (1.0 - B) * (plain[i] - c.s[i]);
         for (int k = 0; k < 2; ++k)
@@ -151,7 +150,7 @@ TEST(PsmCollide, FullySolidCellTakesTheSolidVelocity) {
   double seq[Q], seq_s[Q], out[Q];
   equilibrium_shifted(c.drho, c.rho, c.u, seq);
   equilibrium_shifted(c.drho, c.rho, us, seq_s);
-  psm::collide_cell(c.s, seq, c.drho, c.rho, c.u, c.F, 1.0 / 0.8, TRT{}, sol, out);
+  psm::collide_cell(c.s, c.drho, c.rho, c.u, c.F, 1.0 / 0.8, TRT{}, sol, out);
   for (int i = 0; i < Q; ++i) EXPECT_NEAR(out[i], seq_s[i] + (c.s[opp[i]] - seq[opp[i]]), 1e-15) << "direction " << i;
 }
 
@@ -188,9 +187,8 @@ TEST(PsmCollide, RegisterKernelMatchesScalarLaneByLane) {
     const V beta = psm::solid_beta(E, V(x), nt);
     psm::psm_collide<true>(sv, drho, rho, u, F, V(omega_p), V(omega_m), beta, EU, EUU, E);
     for (int l = 0; l < W; ++l) {
-      double seq[Q], out[Q];
-      equilibrium_shifted(cells[l].drho, cells[l].rho, cells[l].u, seq);
-      const double b = psm::collide_cell(cells[l].s, seq, cells[l].drho, cells[l].rho, cells[l].u, cells[l].F, omega_p, TRT{},
+      double out[Q];
+      const double b = psm::collide_cell(cells[l].s, cells[l].drho, cells[l].rho, cells[l].u, cells[l].F, omega_p, TRT{},
                                          sol[l], out, nt);
       EXPECT_EQ(beta.v[l], b) << "lane " << l;
       for (int i = 0; i < Q; ++i) EXPECT_NEAR(sv[i].v[l], out[i], 1e-15) << "lane " << l << " direction " << i;
