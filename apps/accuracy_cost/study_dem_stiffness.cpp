@@ -7,7 +7,9 @@
 //   runout              the particles' centroid x at the end (the front itself stops at the barrier);
 //   arrival time        first time the front (max x + r) reaches the barrier;
 //   static load         the mean barrier force over the last 0.1 s.
-// There is no exact answer: each scale is compared with the stiffest one run.
+// There is no exact answer: each scale is compared with the stiffest one run. The peak force of one
+// run is one realisation of a chaotic flow (the packing jitter decides it), so the full mode runs
+// an ensemble of packings per scale and compares ensemble means, with their standard errors.
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -72,24 +74,68 @@ Collapse run_collapse(double young_scale, long n_particles, double end_time, std
   return c;
 }
 
-// The row of one run; errors against `ref` (none for the reference itself).
-Row collapse_row(const Collapse& c, const Collapse* ref, double scale) {
+// An ensemble of runs at one scale (packing jitters seed + 0 ... members - 1): means over the
+// members (arrival: over the members whose front arrived), and the scatter of the peak force.
+struct Ensemble {
+  Collapse mean;
+  double peak_sd = 0, peak_sem = 0;  // standard deviation of the members' peak force, of its mean
+  int members = 0;
+};
+
+Ensemble run_ensemble(double young_scale, long n_particles, double end_time, int members) {
+  Ensemble e;
+  e.members = members;
+  std::vector<double> peaks;
+  double arrival = 0;
+  int arrived = 0;
+  for (int k = 0; k < members; ++k) {
+    const Collapse c = run_collapse(young_scale, n_particles, end_time, std::uint64_t(k));
+    peaks.push_back(c.peak_force);
+    e.mean.peak_force += c.peak_force / members;
+    e.mean.peak_raw += c.peak_raw / members;
+    e.mean.static_force += c.static_force / members;
+    e.mean.runout += c.runout / members;
+    e.mean.centroid0 += c.centroid0 / members;
+    e.mean.kinetic_end += c.kinetic_end / members;
+    if (std::isfinite(c.arrival)) { arrival += c.arrival; ++arrived; }
+    e.mean.dt = c.dt;
+    e.mean.steps = c.steps;
+    e.mean.particles = c.particles;
+  }
+  e.mean.arrival = arrived ? arrival / arrived : kMissing;
+  if (members > 1) {
+    double ss = 0;
+    for (double v : peaks) ss += (v - e.mean.peak_force) * (v - e.mean.peak_force);
+    e.peak_sd = std::sqrt(ss / (members - 1));
+    e.peak_sem = e.peak_sd / std::sqrt(double(members));
+  }
+  return e;
+}
+
+// The row of one scale; errors against `ref` (none for the reference itself).
+Row collapse_row(const Ensemble& e, const Ensemble* ref, double scale) {
+  const Collapse& c = e.mean;
+  const Collapse* r0 = ref ? &ref->mean : nullptr;
   Row r;
   r.set("young_scale", scale);
   r.set("young_Pa", 70e9 * scale);
   r.set("particles", double(c.particles));
+  r.set("members", double(e.members));
   r.set("dt_s", c.dt);
   r.set("steps", double(c.steps));
   r.set("peak_barrier_force_N", c.peak_force);
+  r.set("peak_barrier_force_sd_N", e.members > 1 ? e.peak_sd : kMissing);
   r.set("peak_barrier_force_raw_N", c.peak_raw);
   r.set("static_barrier_force_N", c.static_force);
   r.set("runout_centroid_m", c.runout);
   r.set("arrival_time_s", c.arrival);
   r.set("kinetic_energy_end_J", c.kinetic_end);
-  r.set("err_peak_force", ref ? std::fabs(c.peak_force / ref->peak_force - 1.0) : kMissing);
-  r.set("err_runout", ref ? std::fabs(c.runout - ref->runout) / (ref->runout - ref->centroid0) : kMissing);
-  r.set("err_arrival", ref ? std::fabs(c.arrival / ref->arrival - 1.0) : kMissing);
-  r.set("err_static_force", ref ? std::fabs(c.static_force / ref->static_force - 1.0) : kMissing);
+  r.set("err_peak_force", r0 ? std::fabs(c.peak_force / r0->peak_force - 1.0) : kMissing);
+  // the standard error of that difference (ensembles only): differences below ~2 of it are scatter
+  r.set("err_peak_force_se", r0 && e.members > 1 ? std::hypot(e.peak_sem, ref->peak_sem) / r0->peak_force : kMissing);
+  r.set("err_runout", r0 ? std::fabs(c.runout - r0->runout) / (r0->runout - r0->centroid0) : kMissing);
+  r.set("err_arrival", r0 ? std::fabs(c.arrival / r0->arrival - 1.0) : kMissing);
+  r.set("err_static_force", r0 ? std::fabs(c.static_force / r0->static_force - 1.0) : kMissing);
   return r;
 }
 
@@ -102,20 +148,22 @@ StudyResult study_dem_stiffness(Mode mode) {
   const double end = 2.0;
   StudyResult st{"dem_stiffness", "Granular collapse: Young's modulus scale against wall time", {},
                  {{"err_peak_force", "peak barrier force vs stiffest"}, {"err_runout", "runout vs stiffest"}}, {}, ""};
-  std::vector<Collapse> runs;
+  const int members = mode == Mode::full ? 4 : 1;  // packings per scale
+  std::vector<Ensemble> runs;
   for (double s : scales) {
     Cost cost;
-    runs.push_back(measure([&] { return run_collapse(s, n, end, 0); }, cost));
+    runs.push_back(measure([&] { return run_ensemble(s, n, end, members); }, cost));
     Row r = collapse_row(runs.back(), runs.size() > 1 ? &runs.front() : nullptr, s);
     r.cost = cost;
-    r.setting = "E=70GPa x " + fmt(s);
+    r.setting = "E=70GPa x " + fmt(s) + (members > 1 ? " (" + std::to_string(members) + " packings)" : "");
     r.group = "Young's modulus scale";
     if (runs.size() > 1) r.compare_to = int(st.rows.size()) - 1;
     st.rows.push_back(r);
     progress("dem_stiffness", r);
   }
-  st.reference = "the stiffest run, E = 70 GPa x " + fmt(scales.front()) + " (" + std::to_string(runs.front().particles) +
-                 " spheres, " + fmt(end) + " s); runout error relative to the centroid's travel";
+  st.reference = "the stiffest run, E = 70 GPa x " + fmt(scales.front()) + " (" + std::to_string(runs.front().mean.particles) +
+                 " spheres, " + fmt(end) + " s" + (members > 1 ? "; every row the mean of " + std::to_string(members) +
+                 " packings, its wall time the ensemble's" : "") + "); runout error relative to the centroid's travel";
   if (st.rows.size() < 2) return st;
   // Where the answer stops changing, per measure: the softest scale down to which every softening
   // stays within 5% of the stiffest run.
@@ -152,22 +200,17 @@ StudyResult study_dem_stiffness(Mode mode) {
                         ", instantaneous peak ~ scale^" + fmt(log_log_slope(s, raw), 2) +
                         " (a single Hertz impact: 0.4; a load carried by enduring contacts: 0). Wall time ~ steps^" +
                         fmt(log_log_slope(steps, wall), 2) + ".");
-  if (mode == Mode::full) {  // a second realisation at the softest scale: the scatter the differences compare with
-    Cost cost;
-    const Collapse other = measure([&] { return run_collapse(scales.back(), n, end, 1); }, cost);
-    Row r = collapse_row(other, &runs.front(), scales.back());
-    r.cost = cost;
-    r.setting = "E=70GPa x " + fmt(scales.back()) + " seed+1";
-    r.group = "realisation";
-    st.rows.push_back(r);
-    progress("dem_stiffness", r);
-    const Collapse& a = runs.back();
-    st.findings.push_back("Realisation scatter (another packing jitter at x" + fmt(scales.back()) + "): peak barrier force " +
-                          fmt_percent(std::fabs(other.peak_force / a.peak_force - 1.0)) + ", runout " +
-                          fmt_percent(std::fabs(other.runout - a.runout) / (a.runout - a.centroid0)) + ", arrival " +
-                          fmt_percent(std::fabs(other.arrival / a.arrival - 1.0)) + ", static load " +
-                          fmt_percent(std::fabs(other.static_force / a.static_force - 1.0)) +
-                          ": differences between scales below these are not a stiffness effect.");
+  if (members > 1) {  // the ensemble scatter: what a single run's peak force is worth
+    std::string sds;
+    for (std::size_t k = 0; k < runs.size(); ++k)
+      sds += (k ? ", " : "") + fmt_percent(runs[k].peak_sd / runs[k].mean.peak_force) + " at x" + fmt(scales[k]);
+    std::size_t within = 0;
+    for (std::size_t k = 1; k < st.rows.size(); ++k)
+      within += st.rows[k].get("err_peak_force") <= 2.0 * st.rows[k].get("err_peak_force_se");
+    st.findings.push_back("Peak barrier force of single runs scatters by " + sds + " (standard deviation over " +
+                          std::to_string(members) + " packings); " + std::to_string(within) + " of " +
+                          std::to_string(st.rows.size() - 1) +
+                          " softer scales differ from the stiffest by less than twice the standard error of the difference.");
   }
   return st;
 }

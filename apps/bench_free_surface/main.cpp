@@ -2,7 +2,9 @@
 // with Smagorinsky, double) against the plain fluid core on the same box, and the cost of gas:
 // the same dam break in a box with twice the gas volume (tank made taller); then a sheet of liquid
 // on a 35-degree bed (periodic along and across the slope), the geometry of the slope-impact flow:
-// long rows of liquid under one interface layer. Prints, asserts nothing.
+// long rows of liquid under one interface layer, and per liquid cell at the margin (two depths of
+// the sheet; a column at rest in a tank as wide as the dam-break column: short rows). Prints,
+// asserts nothing.
 //   bench_free_surface [cells_per_a=48] [span=16] [steps=100] [repeats=3]
 // MLUPS are quoted over liquid+interface cells (the work done) and over all cells of the box.
 // The solvers compared are timed in alternating chunks and each ratio is the median of the chunk
@@ -115,30 +117,54 @@ double median_ratio(const std::vector<double>& ta, double na, const std::vector<
   return median(r);
 }
 
+// Marginal cost of liquid cells: the same scene at two liquid depths, the extra time per extra
+// active cell against the plain core's time per cell, per chunk (the three timed in turn), median.
+// The interface layer and the gas above are the same in both, so this is the cost of a liquid cell.
+template <class A, class B, class P>
+double marginal_ratio(A& shallow, B& deep, P& plain, double plain_cells, int steps, int repeats, double& a1, double& a2) {
+  std::vector<double> r;
+  for (int rep = 0; rep < 2 * repeats + 1; ++rep) {
+    const double t1 = time_steps(shallow, steps, a1), t2 = time_steps(deep, steps, a2);
+    double dummy = 0;
+    const double tp = time_steps(plain, steps, dummy);
+    r.push_back(((t2 - t1) / (a2 - a1)) / (tp / plain_cells));
+  }
+  return median(r);
+}
+
 // A sheet of depth h cells on a bed inclined at 35 degrees (gravity tilted in x-z), periodic along
-// x and y, constant tau: the free surface against the plain core on the same box, per cell.
+// x and y, constant tau.
+std::unique_ptr<FsConstant> make_sheet(const Box& b, const std::array<double, 3>& grav, int h) {
+  FreeSurfaceParams p;
+  p.gravity = grav;
+  p.tau = b.tau;
+  auto s = std::make_unique<FsConstant>(Geometry(Grid(b.nx, b.ny, b.nz), {true, true, false}, {0, 1, 2, 2, 2, 3}), p,
+                                        ConstantOmega<double>{1.0 / p.tau});
+  s->initialize([&](int, int, int z, double& f, double& rho, std::array<double, 3>& u) {
+    f = z <= h ? 1.0 : 0.0;
+    rho = 1.0 - 3.0 * grav[2] * std::max(0.0, h - (z - 0.5));
+    u = {0.0, 0.0, 0.0};
+  });
+  return s;
+}
+
+// The sheet (the slope-impact flow's geometry: long rows, one interface layer): the free surface
+// against the plain core on the same box, per cell, and per liquid cell at the margin (depth h
+// against 2h).
 void sheet(int N, int span, int steps, int repeats) {
   const double a = 0.05715, dx = a / N;
   const UnitConverter uc = UnitConverter::from_lattice_velocity(dx, 2.0, 0.1, 1000.0);
   const double g = uc.acceleration_to_lattice(9.81), th = 35.0 * 3.14159265358979 / 180.0;
   const int h = N / 4;
-  const Box b{N, 5 * N, span, h + 8, g, 0.51};
+  const Box b{N, 5 * N, span, h + 8, g, 0.51}, b2{N, 5 * N, span, 2 * h + 8, g, 0.51};
   const std::array<double, 3> grav{g * std::sin(th), 0.0, -g * std::cos(th)};
-  FreeSurfaceParams p;
-  p.gravity = grav;
-  p.tau = b.tau;
-  FsConstant s(Geometry(Grid(b.nx, b.ny, b.nz), {true, true, false}, {0, 1, 2, 2, 2, 3}), p, ConstantOmega<double>{1.0 / p.tau});
-  s.initialize([&](int, int, int z, double& f, double& rho, std::array<double, 3>& u) {
-    f = z <= h ? 1.0 : 0.0;
-    rho = 1.0 - 3.0 * grav[2] * std::max(0.0, h - (z - 0.5));
-    u = {0.0, 0.0, 0.0};
-  });
+  auto s = make_sheet(b, grav, h), s2 = make_sheet(b2, grav, 2 * h);
   auto plain = make_plain(b, false, grav, {true, true, false});
-  for (int k = 0; k < 2 * N; ++k) s.step();
+  for (int k = 0; k < 2 * N; ++k) { s->step(); s2->step(); }
   std::vector<double> tf, tp;
   double act = 0;
   for (int rep = 0; rep < 2 * repeats + 1; ++rep) {
-    tf.push_back(time_steps(s, steps, act));
+    tf.push_back(time_steps(*s, steps, act));
     double dummy = 0;
     tp.push_back(time_steps(*plain, steps, dummy));
   }
@@ -146,6 +172,37 @@ void sheet(int N, int span, int steps, int repeats) {
   std::printf("sheet on a 35-degree bed, %d x %d x %d, depth %d cells (rows of %d liquid cells):\n", b.nx, b.ny, b.nz, h, b.nx);
   std::printf("  free surface %.3f ms/step over %.0f liquid+interface cells, plain core %.3f ms/step over %.0f cells: %.2f x the plain core per cell\n",
               median(tf) * 1e3, act, median(tp) * 1e3, cells, median_ratio(tf, act, tp, cells));
+  double a1 = 0, a2 = 0;
+  const double m = marginal_ratio(*s, *s2, *plain, cells, steps, repeats, a1, a2);
+  std::printf("  per liquid cell at the margin (depth %d -> %d, %.0f -> %.0f active cells): %.2f x the plain core per cell\n", h, 2 * h,
+              a1, a2, m);
+}
+
+// Short rows: the dam break's column before its release, at rest in a tank as wide as the column
+// (a = N cells; walls at both row ends, periodic span), 2a and 3a deep: the extra cells are rows
+// of N liquid cells with a wall at each end. Per liquid cell at the margin against the plain core.
+void column_at_rest(const Box& base, int steps, int repeats) {
+  const int N = base.N;
+  auto make = [&](int h) {
+    FreeSurfaceParams p;
+    p.gravity = {0.0, 0.0, -base.g};
+    p.tau = std::max(base.tau, 0.51);
+    auto s = std::make_unique<FsConstant>(Geometry(Grid(N, base.ny, h + 8), {false, true, false}, {0, 1, 2, 2, 2, 3}), p,
+                                          ConstantOmega<double>{1.0 / p.tau});
+    s->initialize([&](int, int, int z, double& f, double& rho, std::array<double, 3>& u) {
+      f = z <= h ? 1.0 : 0.0;
+      rho = 1.0 + 3.0 * base.g * std::max(0.0, h - (z - 0.5));
+      u = {0.0, 0.0, 0.0};
+    });
+    return s;
+  };
+  auto s1 = make(2 * N), s2 = make(3 * N);
+  auto plain = make_plain(base, false, {0.0, 0.0, -base.g}, {false, true, false});
+  for (int k = 0; k < 20; ++k) { s1->step(); s2->step(); }
+  double a1 = 0, a2 = 0;
+  const double m = marginal_ratio(*s1, *s2, *plain, double(base.nx) * base.ny * base.nz, steps, repeats, a1, a2);
+  std::printf("column at rest, rows of %d cells between walls, depth %d -> %d (%.0f -> %.0f active cells): per liquid cell at the margin %.2f x the plain core per cell\n",
+              N, 2 * N, 3 * N, a1, a2, m);
 }
 
 }  // namespace
@@ -196,5 +253,6 @@ int main(int argc, char** argv) {
   for (std::size_t k = 0; k < r_tall.size(); ++k) std::printf(" %.3f", r_tall[k] / r_base[k]);
   std::printf("\n");
   sheet(N, span, steps, repeats);
+  column_at_rest(base, steps, repeats);
   print_load("after");
 }
