@@ -62,7 +62,7 @@ double sampled_fraction(double dx, double dy, double dz, double r) {
 #pragma omp simd reduction(+ : sum)
   for (int l = 0; l < SubcellOffsets<N>::padded; ++l) {
     const double x = dx + o.x[l], y = dy + o.y[l], z = dz + o.z[l];
-    sum += o.weight[l] * std::clamp(c0 - (x * x + y * y + z * z) * k2, 0.0, 1.0);
+    sum += o.weight[l] * std::min(std::max(c0 - (x * x + y * y + z * z) * k2, 0.0), 1.0);  // clamp, as vmax/vmin
   }
   return sum / double(SubcellOffsets<N>::count);
 }
