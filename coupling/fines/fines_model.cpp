@@ -1,7 +1,5 @@
 #include "coupling/fines/fines_model.hpp"
 
-#include <omp.h>
-
 #include <algorithm>
 #include <stdexcept>
 
@@ -29,7 +27,6 @@ FinesModel::FinesModel(const lbm::Geometry& geometry, const std::vector<lbm::Spa
     scale_.assign(grid_.cells(), 0.0);
     mark_.assign(grid_.cells(), 0);
     bulk_.assign(grid_.cells(), 0);
-    part_.resize(std::size_t(omp_get_max_threads()));
     std::ptrdiff_t off[lbm::d3q19::Q], lo = 0, hi = 0;
     for (int i = 0; i < lbm::d3q19::Q; ++i) {
       const auto& c = lbm::d3q19::c[i];
@@ -47,39 +44,6 @@ FinesModel::FinesModel(const lbm::Geometry& geometry, const std::vector<lbm::Spa
         bulk_[cell] = all;
       }
   }
-}
-
-void FinesModel::collect_marked(std::size_t lo, std::size_t end) {
-  touched_.clear();
-  if (lo >= end) return;
-  const std::size_t n = end - lo;
-#pragma omp parallel num_threads(int(part_.size())) if (n > 65536)
-  {
-    const std::size_t t = std::size_t(omp_get_thread_num()), nt = std::size_t(omp_get_num_threads());
-    auto& piece = part_[t];
-    piece.clear();
-    for (std::size_t c = lo + n * t / nt, e = lo + n * (t + 1) / nt; c < e; ++c)
-      if (mark_[c]) piece.push_back(c);
-  }
-  for (const auto& piece : part_) touched_.insert(touched_.end(), piece.begin(), piece.end());
-}
-
-void FinesModel::next_holders() {
-  const std::size_t n = touched_.size();
-#pragma omp parallel num_threads(int(part_.size())) if (n > 16384)
-  {
-    const std::size_t t = std::size_t(omp_get_thread_num()), nt = std::size_t(omp_get_num_threads());
-    auto& piece = part_[t];
-    piece.clear();
-    for (std::size_t k = n * t / nt, e = n * (t + 1) / nt; k < e; ++k) {
-      const std::size_t cell = touched_[k];
-      mark_[cell] = 0;
-      scale_[cell] = 0.0;
-      if (vf_[cell] != 0.0) piece.push_back(cell);
-    }
-  }
-  holders_.clear();
-  for (const auto& piece : part_) holders_.insert(holders_.end(), piece.begin(), piece.end());
 }
 
 void FinesModel::add_broken(double volume, const dem::Vec3& x) {

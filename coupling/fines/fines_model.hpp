@@ -102,10 +102,6 @@ class FinesModel {
   template <class Fluid>
   void transport(Fluid& fluid);
   void deposit_pending(const std::function<bool(std::size_t)>& holds_fluid);
-  // transport: the marked cells of [lo, end) into touched_, in memory order (a block per thread);
-  // after the step, marks and limiter of the work list reset and the next holders collected
-  void collect_marked(std::size_t lo, std::size_t end);
-  void next_holders();
 
   const lbm::Geometry& geo_;
   lbm::Grid grid_;
@@ -121,7 +117,6 @@ class FinesModel {
   std::vector<std::size_t> touched_;   // transport: this step's work list
   std::vector<std::uint8_t> mark_;     // transport: in the work list
   std::vector<std::uint8_t> bulk_;     // transport: 1 where all 18 neighbours are interior fluid cells
-  std::vector<std::vector<std::size_t>> part_;  // transport: per-thread pieces of touched_ / holders_
   std::size_t off_min_ = 0, off_max_ = 0;  // transport: -min and max of the 18 neighbour offsets
   std::vector<std::ptrdiff_t> link_nb_;  // transport scratch: per work-list cell and link, the neighbour (-1: none)
   std::vector<double> link_phi_;       // transport scratch: ... and the link's mass flux

@@ -1,7 +1,6 @@
 #pragma once
 // Template members of coupling::fines::FinesModel (included by fines_model.hpp).
 #include <algorithm>
-#include <atomic>
 #include <functional>
 #include <stdexcept>
 
@@ -149,19 +148,14 @@ void FinesModel::transport(Fluid& fluid) {
   // rest of the domain costs nothing.
   // A bulk cell (bulk_: its 18 neighbours are interior fluid cells, static) skips the wall and
   // periodic lookups; with full links too (a liquid cell) also the link weights.
-  // The marks are set in parallel (a relaxed atomic byte store: holders share neighbours); the
-  // collection keeps memory order whatever the thread count (collect_marked).
+  touched_.clear();
   std::size_t lo = mark_.size(), hi = 0;
   const std::uint8_t* bulk = bulk_.data();
   std::uint8_t* mark = mark_.data();
-  auto set_mark = [mark](std::size_t c) { std::atomic_ref<std::uint8_t>(mark[c]).store(1, std::memory_order_relaxed); };
-  const std::size_t nh = holders_.size();
-#pragma omp parallel for schedule(static) reduction(min : lo) reduction(max : hi) if (nh > 4096)
-  for (std::size_t h = 0; h < nh; ++h) {
-    const std::size_t cell = holders_[h];
-    set_mark(cell);
+  for (const std::size_t cell : holders_) {
+    mark[cell] = 1;
     if (bulk[cell]) {
-      for (int i = 1; i < Q; ++i) set_mark(cell + off[i]);
+      for (int i = 1; i < Q; ++i) mark[cell + off[i]] = 1;
       lo = std::min(lo, cell - off_min_);
       hi = std::max(hi, cell + off_max_);
       continue;
@@ -171,12 +165,13 @@ void FinesModel::transport(Fluid& fluid) {
     for (int i = 1; i < Q; ++i) {
       const std::ptrdiff_t n = resolve(cell + off[i]);
       if (n < 0) continue;
-      set_mark(std::size_t(n));
+      mark[n] = 1;
       lo = std::min(lo, std::size_t(n));
       hi = std::max(hi, std::size_t(n));
     }
   }
-  collect_marked(lo, std::min(hi + 1, mark_.size()));
+  for (std::size_t cell = lo; cell <= hi && cell < mark_.size(); ++cell)
+    if (mark[cell]) touched_.push_back(cell);
   const std::size_t nt = touched_.size();
   constexpr int L = Q - 1;  // links per cell
   if (link_nb_.size() < nt * L) {
@@ -257,7 +252,12 @@ void FinesModel::transport(Fluid& fluid) {
     }
   // next step's holders (their order does not matter: the work list is collected by a scan);
   // marks and limiter reset
-  next_holders();
+  holders_.clear();
+  for (const std::size_t cell : touched_) {
+    mark_[cell] = 0;
+    scale_[cell] = 0.0;
+    if (vf_[cell] != 0.0) holders_.push_back(cell);
+  }
 }
 
 }  // namespace coupling::fines
