@@ -208,6 +208,10 @@ Scene parse_scene(const SceneReader& reader) {
     w->finish();
   }
   if (auto c = root.optional_table("checkpoint")) s.checkpoint = parse_checkpoint(*c);
+  if (auto par = root.optional_table("parallel")) {
+    s.parallel.always = par->choice_or("threading", "by_size", {"by_size", "always"}) == "always";
+    par->finish();
+  }
   if (s.output.interval == 0.0) s.output.interval = s.time.end / 100.0;
   if (s.output.frame_interval == 0.0) s.output.frame_interval = s.time.end / 10.0;
   root.finish();

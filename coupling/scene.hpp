@@ -109,6 +109,13 @@ struct Watchdog {
   double max_overlap = 0.25;           // particle overlap / smaller radius (pairs and walls)
 };
 
+// [parallel]: which loops run threaded. "by_size": each loop from its size threshold on
+// (lbm::ParallelThresholds, dem::Parameters::min_particles_per_thread); "always": every loop, also
+// on small scenes, so that a test runs the code paths of the main job (tests/threads).
+struct Parallel {
+  bool always = false;
+};
+
 struct Scene {
   std::string file, name, description;
   Domain domain;
@@ -124,6 +131,7 @@ struct Scene {
   Watchdog watchdog;
   CouplingSI coupling;                 // [coupling] and [fines] (coupling/scene_coupling.hpp)
   CheckpointOptions checkpoint;        // [checkpoint] (coupling/scene_checkpoint.hpp)
+  Parallel parallel;                   // [parallel]
   std::array<int, 3> cells() const;    // lattice cells along x, y, z
 };
 

@@ -197,6 +197,7 @@ Simulation::Simulation(const scene::Scene& s) : scene_(s) {
     fp.hysteresis = s.free_surface.hysteresis;
     fp.isolated_fill = s.free_surface.isolated_fill;
     fp.surface_at_fill = s.free_surface.surface_at_fill;
+    if (s.parallel.always) fp.parallel = lbm::ParallelThresholds::always();
     FreeSurfaceRunSpec spec;
     spec.scene = &s;
     spec.units = units_.get();
@@ -206,6 +207,8 @@ Simulation::Simulation(const scene::Scene& s) : scene_(s) {
       spec.dem = dem_.get();
       spec.coupling = scene::coupling_params(s.coupling, s.fluid.density, breakable_density(*dem_));
       if (!(spec.coupling.dem_dt_max > 0.0)) spec.coupling.dem_dt_max = dem_dt_;  // the scene's DEM step at most
+      spec.coupling.psm.parallel = fp.parallel;
+      spec.coupling.fines.parallel_cells = fp.parallel.fines_cells;
     }
     fluid_ = make_free_surface_run(std::move(geo), spec);
   } else if (s.collision.precision == "float") {

@@ -84,7 +84,7 @@ void System::rebuild() {
     skin_ = 0.2 * rmax;
   }
   const bool sort = prm_.sort_every > 0 && nl_.builds > 0 && nl_.builds % prm_.sort_every == 0;
-  nl_.build(p_, walls_, skin_, sort, perm_);
+  nl_.build(p_, walls_, skin_, sort, perm_, threads_for(p_.size()));
   need_rebuild_ = false;
   stats_.neighbor_builds = nl_.builds;
   stats_.pair_entries = nl_.pairs.entries();

@@ -60,8 +60,9 @@ inline std::int64_t find_old(const ContactList& old, std::int64_t a, std::int64_
 }  // namespace
 
 void NeighborLists::build(Particles& p, const std::vector<Wall>& walls, double skin, bool sort,
-                          std::vector<std::int64_t>& old_of_new) {
+                          std::vector<std::int64_t>& old_of_new, int threads) {
   const std::int64_t n = static_cast<std::int64_t>(p.size());
+  threads_ = std::max(1, threads);
   const Grid g = make_grid(p, skin);
   const std::int64_t ncell = g.nx * g.ny * g.nz;
 
@@ -124,7 +125,7 @@ void NeighborLists::build(Particles& p, const std::vector<Wall>& walls, double s
       if (wall_closest(walls[w], p.x[i], p.radius[i] + skin, wp) && wp.dist < p.radius[i] + skin) f(w);
   };
 
-#pragma omp parallel for schedule(static) if (n >= 2000)
+#pragma omp parallel for schedule(static) num_threads(threads_) if (threads_ > 1)
   for (std::int64_t i = 0; i < n; ++i) {
     std::uint32_t c = 0, cw = 0;
     for_partners(i, [&](std::int64_t) { ++c; });
@@ -143,7 +144,7 @@ void NeighborLists::build(Particles& p, const std::vector<Wall>& walls, double s
   wall_contacts.shear.assign(wall_contacts.offset[n], Vec3{});
   wall_contacts.roll.assign(wall_contacts.offset[n], Vec3{});
 
-#pragma omp parallel for schedule(static) if (n >= 2000)
+#pragma omp parallel for schedule(static) num_threads(threads_) if (threads_ > 1)
   for (std::int64_t i = 0; i < n; ++i) {
     const std::uint32_t b = pairs.offset[i];
     std::uint32_t e = b;
@@ -211,7 +212,7 @@ double NeighborLists::max_displacement2(const Particles& p) const {
   const std::int64_t n = static_cast<std::int64_t>(p.size());
   if (static_cast<std::int64_t>(x_at_build_.size()) != n) return 1e300;
   double m = 0.0;
-#pragma omp parallel for schedule(static) reduction(max : m) if (n >= 2000)
+#pragma omp parallel for schedule(static) reduction(max : m) num_threads(threads_) if (threads_ > 1)
   for (std::int64_t i = 0; i < n; ++i) m = std::max(m, norm2(p.x[i] - x_at_build_[i]));
   return m;
 }

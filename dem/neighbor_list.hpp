@@ -28,8 +28,10 @@ class NeighborLists {
   // first reordered along the cell grid (better locality, fewer cross-thread updates); the
   // permutation is applied to `p` and histories follow their pairs. `old_of_new` (filled) maps
   // new slots to the slots before the call (identity when not sorting).
+  // `threads`: the OpenMP team of the build's loops (System::threads_for, from
+  // Parameters::min_particles_per_thread).
   void build(Particles& p, const std::vector<Wall>& walls, double skin, bool sort,
-             std::vector<std::int64_t>& old_of_new);
+             std::vector<std::int64_t>& old_of_new, int threads = 1);
   // Drops removed particles (new_of_old[i] < 0) from the lists and renumbers the rest, keeping
   // histories (after Particles::compact with the same mapping).
   void compact(const std::vector<std::int64_t>& new_of_old);
@@ -50,6 +52,7 @@ class NeighborLists {
 
  private:
   std::vector<Vec3> x_at_build_;
+  int threads_ = 1;  // team of the last build
   // scratch reused between builds
   std::vector<std::int64_t> cell_of_, cell_start_, cell_items_;
   ContactList old_pairs_, old_walls_;

@@ -3,6 +3,7 @@
 // HDF5 time series and final fields under DIR, and plots them. On bad input it exits 2 and writes
 // nothing; a run that goes numerically wrong exits 3 with where and why.
 #include <CLI/CLI.hpp>
+#include <omp.h>
 
 #include <csignal>
 #include <cstdio>
@@ -70,7 +71,8 @@ int main(int argc, char** argv) {
   }
   const auto& sc = sim->scene();
   const lbm::UnitConverter uc = sim->has_fluid() ? sim->units() : lbm::UnitConverter(1.0, sim->dem_dt(), 1.0);
-  std::fprintf(stderr, "simulate: scene '%s' (%s), %ld steps\n", sc.name.c_str(), scene_path.c_str(), sim->total_steps());
+  std::fprintf(stderr, "simulate: scene '%s' (%s), %ld steps, threads: %d%s\n", sc.name.c_str(), scene_path.c_str(),
+               sim->total_steps(), omp_get_max_threads(), sc.parallel.always ? " (every loop threaded)" : "");
   if (sim->has_fluid())
     std::fprintf(stderr, "  fluid: %zu cells, dx = %g m, dt = %g s, %.1f MB; %s\n", sim->cells(), uc.dx(), uc.dt(),
                  sim->memory_bytes() / 1e6, sim->stability().summary().c_str());

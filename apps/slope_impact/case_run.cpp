@@ -1,5 +1,7 @@
 #include "case_run.hpp"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -49,7 +51,7 @@ CaseSeries run_case(const scene::Scene& sc, const std::string& out, const RunOpt
 
   const int wf = find(sim.wall_names(), "barrier"), ws = find(sim.solid_wall_names(), "barrier");
   const double n0 = sim.dem_system() ? double(sim.dem_system()->particles().size()) : 0.0;
-  std::fprintf(stderr, "slope_impact: %s: %ld fluid steps", opt.label.c_str(), sim.total_steps());
+  std::fprintf(stderr, "slope_impact: %s: %ld fluid steps, threads: %d", opt.label.c_str(), sim.total_steps(), omp_get_max_threads());
   if (sim.has_fluid())
     std::fprintf(stderr, ", dx = %g m, dt = %g s, %s", sim.units().dx(), sim.units().dt(), sim.stability().summary().c_str());
   if (sim.has_particles()) std::fprintf(stderr, "\n  particles: %s; DEM dt <= %g s", sim.packing_report().c_str(), sim.dem_dt());

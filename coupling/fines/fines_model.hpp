@@ -50,6 +50,8 @@ struct FinesParams {
   double rho_s = 2000.0;    // density of the fines' solid [kg/m^3] (the breakable material's)
   int seed_block = 4;       // seed: side of the coarse block ("fluid cell" of the paper), lattice cells
   std::array<double, 3> origin{0, 0, 0};  // SI position of the lattice's lower corner (as the PSM)
+  std::size_t parallel_cells = 2048;  // transport passes threaded above this many work-list cells
+                                      // (lbm::ParallelThresholds::fines_cells)
 };
 
 // Eq. 2 and Eq. 3.

@@ -182,7 +182,7 @@ void FinesModel::transport(Fluid& fluid) {
   double* __restrict lphi = link_phi_.data();
   // pass 1: each link's neighbour and flux (kept for pass 2), and for a cell holding fines its
   // concentration per unit mass times the outflow limiter
-#pragma omp parallel for schedule(static) if (nt > 2048)
+#pragma omp parallel for schedule(static) if (nt > p_.parallel_cells)
   for (std::size_t k = 0; k < nt; ++k) {
     const std::size_t cell = touched_[k];
     if (bulk[cell] && hooks::full_links(fluid, cell)) {  // neighbours cell + off (not stored)
@@ -208,7 +208,7 @@ void FinesModel::transport(Fluid& fluid) {
   // pass 2: each link's flux, the same value seen from both of its cells (exact antisymmetry);
   // scale_ is 0 outside the touched cells (reset below), so untouched neighbours give nothing;
   // then the cell's new fines volume and fraction (Eq. 1-3)
-#pragma omp parallel for schedule(static) if (nt > 2048)
+#pragma omp parallel for schedule(static) if (nt > p_.parallel_cells)
   for (std::size_t k = 0; k < nt; ++k) {
     const std::size_t cell = touched_[k];
     const bool fast = bulk[cell] && hooks::full_links(fluid, cell);

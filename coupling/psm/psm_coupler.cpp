@@ -22,6 +22,7 @@ PsmCouplerOf<S>::PsmCouplerOf(const lbm::Geometry& geometry, const std::vector<l
   row_touched_.assign(grid_.sy * grid_.sz, 0);
   local_.resize(omp_get_max_threads());
   cov_.uncovered = spans_;
+  cov_.parallel_slots = prm_.parallel.psm_slots;
 }
 
 template <class S>
@@ -56,7 +57,7 @@ void PsmCouplerOf<S>::build(const dem::Particles& p) {
         throw std::invalid_argument("PsmCoupler: a particle is wider than the periodic box");
   // 1. overlaps per particle; each thread takes a contiguous block of particles, so the
   //    concatenated lists are in particle order (deterministic for any thread count)
-#pragma omp parallel num_threads(nthreads) if (np > 8)
+#pragma omp parallel num_threads(nthreads) if (np > prm_.parallel.coverage_spheres)
   {
     const int t = omp_get_thread_num(), nt = omp_get_num_threads();
     auto& L = local_[t];
@@ -184,7 +185,7 @@ void PsmCouplerOf<S>::build(const dem::Particles& p) {
   // within W - 1 slots of a flag (the kernel forms it elsewhere: lbm/psm/psm_kernel.hpp,
   // second_moments), float: everywhere
   std::size_t mixed = 0;
-#pragma omp parallel for schedule(static) reduction(+ : mixed) if (slots > 4096)
+#pragma omp parallel for schedule(static) reduction(+ : mixed) if (slots > prm_.parallel.coverage_slots)
   for (std::size_t s = 0; s < slots; ++s) {
     cov_.mixed[s] = std::uint8_t(by_slot_start_[s + 1] - by_slot_start_[s] > 1);
     mixed += cov_.mixed[s];
@@ -193,7 +194,7 @@ void PsmCouplerOf<S>::build(const dem::Particles& p) {
   cov_.read_everywhere_if_dense();
   std::size_t capped = 0;
   double vol = 0.0;
-#pragma omp parallel for schedule(static) reduction(+ : capped, vol) if (slots > 4096)
+#pragma omp parallel for schedule(static) reduction(+ : capped, vol) if (slots > prm_.parallel.coverage_slots)
   for (std::size_t s = 0; s < slots; ++s) {
     double E = 0.0;
     for (std::uint32_t k = by_slot_start_[s]; k < by_slot_start_[s + 1]; ++k) E += contrib_[by_slot_[k]].eps;

@@ -36,6 +36,7 @@
 
 #include "dem/particles.hpp"
 #include "lbm/geometry.hpp"
+#include "lbm/parallel_thresholds.hpp"
 #include "lbm/psm/solid_coverage.hpp"
 #include "lbm/units.hpp"
 
@@ -49,6 +50,7 @@ struct PsmParams {
   // d = 1 cell costs ~50 cells x n^3 samples). 0 switches it off.
   double cic_radius = 0.5;
   std::array<double, 3> origin{0, 0, 0};   // SI position of the lattice's lower corner
+  lbm::ParallelThresholds parallel;         // sizes from which the passes are threaded
 };
 
 // One (cell, particle) overlap.
@@ -126,7 +128,7 @@ void PsmCouplerOf<S>::forces(const dem::Particles& p, DensityFn&& rho_f, std::ve
   const S* q = cov_.q.data();
   const S* m[3] = {cov_.m[0].data(), cov_.m[1].data(), cov_.m[2].data()};
   const double fscale = units_.force_to_si(1.0);
-#pragma omp parallel for schedule(dynamic, 4) if (contrib_.size() > 20000)
+#pragma omp parallel for schedule(dynamic, 4) if (contrib_.size() > prm_.parallel.coverage_contributions)
   for (std::size_t i = 0; i < np; ++i) {
     dem::Vec3 F{}, Tq{};
     for (std::size_t k = pstart_[i]; k < pstart_[i + 1]; ++k) {

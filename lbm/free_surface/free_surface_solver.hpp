@@ -60,7 +60,8 @@
 // Per-cell fluid density (fines, DESIGN 5.6): attach_fluid_fields() gives rho_f/rho_ref and the
 // viscosity multiplier M per cell (arrays owned by the caller, shared with its relaxation
 // provider); wall forces are then weighted by rho_f of the cell the link starts from.
-// Small boxes (tests) run single-threaded: OpenMP regions are entered only above a few 10^4 cells.
+// Small boxes run single-threaded: OpenMP regions are entered only above FreeSurfaceParams::parallel
+// (a few 10^4 active cells by default; tests/threads force them on small boxes).
 // All quantities in lattice units; mass, fill and excess in double whatever T is (DESIGN 5.1).
 #include <omp.h>
 
@@ -83,6 +84,7 @@
 #include "lbm/free_surface/interface_run_simd.hpp"
 #include "lbm/free_surface/liquid_run_simd.hpp"
 #include "lbm/geometry.hpp"
+#include "lbm/parallel_thresholds.hpp"
 #include "lbm/populations.hpp"
 #include "lbm/psm/psm_kernel.hpp"
 #include "lbm/relaxation.hpp"
@@ -108,6 +110,7 @@ struct FreeSurfaceParams {
   // face of the interface cell, i.e. (1 - eps) cells above the surface: the hydrostatic pressure
   // under a layer is then too high by rho g (1 - eps) dx, first order in dx (tests/free_surface/test_rest.cpp).
   bool surface_at_fill = true;
+  ParallelThresholds parallel;  // sizes from which the loops are threaded (lbm/parallel_thresholds.hpp)
 };
 
 // Invariants of the model, measured over the whole domain (tests and run logs).
@@ -450,7 +453,7 @@ void FreeSurfaceSolver<T, Relax>::periodic_exchange() {
   // consecutive ghosts at a time; the populations over the stretch of the block from its first to
   // its last liquid/interface image (gas ghosts in between receive stale values that nothing reads).
   const std::size_t nruns = periodic_runs_.size();
-#pragma omp parallel for schedule(static) if (periodic_ghosts_ > 4096)
+#pragma omp parallel for schedule(static) if (periodic_ghosts_ > p_.parallel.periodic_ghosts)
   for (std::size_t r = 0; r < nruns; ++r) {
     PeriodicRun& run = periodic_runs_[r];
     const bool active = row_active_[run.row] != 0;
@@ -509,7 +512,7 @@ void FreeSurfaceSolver<T, Relax>::kernel(const Col& col) {
   psm::SolidCoverageOf<T>* cov = coverage_;
   const bool nt_weighting = cov && cov->weighting == psm::Weighting::noble_torczynski;
   const bool stream = register_store_mode(g, g_, true) == Store::stream;  // outputs aligned alike
-#pragma omp parallel if (active_cells_ > 32768)
+#pragma omp parallel if (active_cells_ > p_.parallel.free_surface_cells)
   {
     const Col col_t = col;
     const Relax relax_t = relax_;
@@ -782,7 +785,7 @@ void FreeSurfaceSolver<T, Relax>::mark_conversions() {
   const double kappa = p_.hysteresis;
   const std::size_t nspans = spans_.size();
   std::size_t forced = 0;
-#pragma omp parallel reduction(+ : forced) if (active_cells_ > 32768)
+#pragma omp parallel reduction(+ : forced) if (active_cells_ > p_.parallel.free_surface_cells)
   {
     auto& lf = tl_fill_[omp_get_thread_num()];
     auto& le = tl_empty_[omp_get_thread_num()];
@@ -933,13 +936,13 @@ void FreeSurfaceSolver<T, Relax>::finish_step() {
   double share = 0.0;
   if (pool_ != 0.0) {
     std::size_t ni = 0;
-#pragma omp parallel for reduction(+ : ni) schedule(static) if (active_cells_ > 32768)
+#pragma omp parallel for reduction(+ : ni) schedule(static) if (active_cells_ > p_.parallel.free_surface_cells)
     for (std::size_t sp = 0; sp < nspans; ++sp)
       for (std::size_t k = next_interface(sp, 0); k < spans_[sp].length; k = next_interface(sp, k + 1))
         ni += flags_[spans_[sp].start + k] == fs::kInterface;
     if (ni > 0) { share = pool_ / double(ni); pool_ -= share * double(ni); }
   }
-#pragma omp parallel for schedule(static) if (active_cells_ > 32768)
+#pragma omp parallel for schedule(static) if (active_cells_ > p_.parallel.free_surface_cells)
   for (std::size_t sp = 0; sp < nspans; ++sp)
     for (std::size_t k = next_interface(sp, 0); k < spans_[sp].length; k = next_interface(sp, k + 1)) {
       const std::size_t cell = spans_[sp].start + k;

@@ -157,7 +157,7 @@ void stream_collide_psm_generic(const Grid& g, const Populations<T>& src, Popula
   T* q = cov.q.data();
   T* m[3] = {cov.m[0].data(), cov.m[1].data(), cov.m[2].data()};
   const bool nt_weighting = cov.weighting == Weighting::noble_torczynski;
-#pragma omp parallel if (cov.slots > 2048)
+#pragma omp parallel if (cov.slots > cov.parallel_slots)
   {
     const bool nt = nt_weighting;
     // thread-private copies (as in lbm::stream_collide: lets the compiler keep them in registers)
@@ -261,7 +261,7 @@ void stream_collide_psm_spans(const Grid& g, const Populations<T>& src, Populati
                             cov.EUU[1].data(), cov.EUU[2].data(), cov.EUU[3].data(), cov.EUU[4].data(), cov.EUU[5].data()};
   T* out4[4] = {cov.q.data(), cov.m[0].data(), cov.m[1].data(), cov.m[2].data()};
   const std::uint8_t* mixed = cov.mixed.data();
-#pragma omp parallel if (cov.slots > 2048)
+#pragma omp parallel if (cov.slots > cov.parallel_slots)
   {
     const FixedRates<T, Collision> rates(col, omega);
     const T x = T(1) / omega - T(0.5);

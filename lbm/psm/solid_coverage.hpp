@@ -60,6 +60,8 @@ struct SolidCoverageOf {
   std::vector<Span> uncovered;        // work list of the plain kernel
   std::vector<CoveredSpan> covered;   // work list of the PSM kernel
   std::size_t slots = 0;              // number of covered cells
+  std::size_t parallel_slots = 2048;  // the PSM kernels are threaded above this many slots
+                                      // (lbm::ParallelThresholds::psm_slots, set by the owner)
   // inputs per slot
   std::vector<S> E;
   std::vector<S> EU[3];
