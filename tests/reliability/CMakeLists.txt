@@ -10,3 +10,11 @@ debris_add_test(test_resume_coupled SOURCES test_resume_coupled.cpp LIBS debris_
 target_compile_definitions(test_resume_coupled PRIVATE SIMULATE_EXE="$<TARGET_FILE:simulate>")
 add_dependencies(test_resume_coupled simulate)
 debris_add_test(test_memory_estimate SOURCES test_memory_estimate.cpp LIBS debris_coupling TIMEOUT 60)
+# Issue 20 item 3: every watchdog trips on a scene built to trip it; every unassemblable effect
+# combination is refused with exit 2 and nothing written.
+debris_add_test(test_watchdogs SOURCES test_watchdogs.cpp LIBS debris_coupling debris_io hdf5::hdf5 TIMEOUT 300)
+target_compile_definitions(test_watchdogs PRIVATE SIMULATE_EXE="$<TARGET_FILE:simulate>")
+add_dependencies(test_watchdogs simulate)
+debris_add_test(test_refusals SOURCES test_refusals.cpp LIBS debris_io hdf5::hdf5 TIMEOUT 120)
+target_compile_definitions(test_refusals PRIVATE SIMULATE_EXE="$<TARGET_FILE:simulate>")
+add_dependencies(test_refusals simulate)

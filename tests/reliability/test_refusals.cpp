@@ -1,0 +1,135 @@
+// Effect combinations `simulate` cannot assemble are refused before anything is written (issue 20,
+// item 3): exit 2, a message naming the key and saying why, and no output directory. One row per
+// refusal branch: the assembly refusals of coupling/simulation.cpp (a non-Newtonian rheology with
+// the free surface, for each model; fluid + particles without the free surface) and the effect
+// combinations the scene loader refuses (coupling/scene.cpp: effects that need another effect, and
+// tables given for an effect that is off).
+#include <gtest/gtest.h>
+
+#include "simulate_runs.hpp"
+
+using namespace resume_test;
+
+namespace {
+
+// A small water dam break on the free surface (as in test_resume.cpp).
+std::string free_surface_scene() {
+  return "[scene]\nname = \"refusal\"\n[domain]\nsize = [0.8, 0.1, 0.4]\ndx = 0.02\nslope_deg = 35.0\n"
+         "[effects]\nfluid = true\nfree_surface = true\nturbulence = \"smagorinsky\"\n"
+         "[fluid]\ndensity = 1000.0\nviscosity = 1.0e-3\n[[fluid.liquid]]\nmin = [0.0, 0.0, 0.0]\nmax = [0.3, 0.1, 0.2]\n"
+         "[time]\nend = 0.1\nmax_velocity = 6.0\nlattice_velocity = 0.1\n";
+}
+
+// The dry granular collapse with 400 spheres (valid alone).
+std::string dem_scene() {
+  std::string t = slurp(fs::path(DEBRIS_SOURCE_DIR) / "data/scenes/granular_collapse.toml");
+  replace(t, "n_unbreakable = 3000", "n_unbreakable = 400");
+  replace(t, "data/materials/table1.toml", std::string(DEBRIS_SOURCE_DIR) + "/data/materials/table1.toml");
+  return t;
+}
+
+// The miniature coupled scene (valid alone).
+std::string coupled_scene() {
+  std::string t = slurp(fs::path(DEBRIS_SOURCE_DIR) / "data/scenes/slope_impact_mini.toml");
+  replace(t, "data/materials/table1.toml", std::string(DEBRIS_SOURCE_DIR) + "/data/materials/table1.toml");
+  return t;
+}
+
+std::string with(std::string t, const std::string& a, const std::string& b) {
+  replace(t, a, b);
+  return t;
+}
+
+struct Refusal {
+  const char* name;
+  std::string scene;
+  std::vector<std::string> says;  // substrings the message must hold
+};
+
+std::vector<Refusal> refusals() {
+  const std::string fs_scene = free_surface_scene(), dem = dem_scene(), mini = coupled_scene();
+  const std::string no_liquid = "[[fluid.liquid]]\nmin = [0.0, 0.0, 0.0]\nmax = [0.2, 0.12, 0.12]\n";
+  return {
+      // coupling/simulation.cpp: assembly refusals
+      {"fs_bingham",
+       with(fs_scene, "free_surface = true\n", "free_surface = true\nrheology = \"bingham\"\n") +
+           "[rheology]\nyield_stress = 20.0\nplastic_viscosity = 1.0\n",
+       {"key 'effects.rheology'", "rheology = \"bingham\" with the free surface", "is not available"}},
+      {"fs_power_law",
+       with(fs_scene, "free_surface = true\n", "free_surface = true\nrheology = \"power_law\"\n") +
+           "[rheology]\nconsistency = 1.0\nflow_index = 0.5\n",
+       {"key 'effects.rheology'", "rheology = \"power_law\" with the free surface", "is not available"}},
+      {"fs_herschel_bulkley",
+       with(fs_scene, "free_surface = true\n", "free_surface = true\nrheology = \"herschel_bulkley\"\n") +
+           "[rheology]\nyield_stress = 20.0\nconsistency = 1.0\nflow_index = 0.5\n",
+       {"key 'effects.rheology'", "rheology = \"herschel_bulkley\" with the free surface", "is not available"}},
+      {"fluid_particles_without_free_surface",
+       with(with(mini, "free_surface = true\n", "free_surface = false\n"), no_liquid, ""),
+       {"key 'effects.particles'", "without effects.free_surface", "is not available"}},
+      // coupling/scene.cpp: effects that need another effect
+      {"rolling_friction_without_particles", with(fs_scene, "free_surface = true\n", "free_surface = true\nrolling_friction = true\n"),
+       {"key 'effects.rolling_friction'", "needs particles = true"}},
+      {"breakage_without_particles", with(fs_scene, "free_surface = true\n", "free_surface = true\nbreakage = true\n"),
+       {"key 'effects.breakage'", "needs particles = true"}},
+      {"fines_without_breakage", with(mini, "breakage = true\n", "breakage = false\n"),
+       {"key 'effects.fines'", "needs breakage = true and fluid = true"}},
+      {"fines_without_fluid", with(dem, "rolling_friction = true\n", "rolling_friction = true\nbreakage = true\nfines = \"seed\"\n"),
+       {"key 'effects.fines'", "needs breakage = true and fluid = true"}},
+      {"free_surface_without_fluid", with(dem, "fluid = false\n", "fluid = false\nfree_surface = true\n"),
+       {"key 'effects.free_surface'", "needs fluid = true"}},
+      {"neither_fluid_nor_particles", with(dem, "particles = true\nrolling_friction = true\n", "particles = false\n"),
+       {"key 'effects.fluid'", "simulates nothing"}},
+      // coupling/scene.cpp: tables of an effect that is off
+      {"liquid_boxes_without_free_surface",
+       with(fs_scene, "free_surface = true\n", "free_surface = false\n"),
+       {"key 'fluid.liquid'", "need effects.free_surface = true"}},
+      {"free_surface_table_without_free_surface",
+       with(with(mini, "free_surface = true\n", "free_surface = false\n"), no_liquid, "") + "[free_surface]\nhysteresis = 1e-3\n",
+       {"key 'free_surface'", "given, but effects.free_surface = false"}},
+      {"fluid_table_without_fluid", dem + "\n[fluid]\ndensity = 1000.0\nviscosity = 1.0e-3\n",
+       {"key 'fluid'", "given, but effects.fluid = false"}},
+      {"particles_table_without_particles", fs_scene + "[particles]\nn_unbreakable = 10\n",
+       {"key 'particles'", "given, but effects.particles = false"}},
+      {"coupling_table_without_coupling", dem + "\n[coupling]\nsubcells = 3\n",
+       {"key 'coupling'", "does not couple a fluid with particles"}},
+      {"particles_without_channel", with(dem, "[channel]", "[unused_channel]"),
+       {"key 'channel'", "particles need the [channel] geometry"}},
+  };
+}
+
+}  // namespace
+
+TEST(Refusals, EveryUnassemblableCombinationExitsTwoSaysWhyAndWritesNothing) {
+  const auto dir = fresh_dir("refusals");
+  for (const auto& r : refusals()) {
+    SCOPED_TRACE(r.name);
+    const fs::path scene = dir / (std::string(r.name) + ".toml"), out = dir / r.name, log = dir / (std::string(r.name) + ".log");
+    std::ofstream(scene) << r.scene;
+    EXPECT_EQ(run({"--scene", scene.string(), "--out", out.string(), "--no-plots"}, log), 2) << slurp(log);
+    const std::string text = slurp(log);
+    EXPECT_NE(text.find("simulate: error: " + scene.string()), std::string::npos) << text;
+    for (const auto& s : r.says) EXPECT_NE(text.find(s), std::string::npos) << "'" << s << "' missing in: " << text;
+    EXPECT_FALSE(fs::exists(out)) << "a refused scene wrote " << out;
+  }
+  fs::remove_all(dir);
+}
+
+// The base scenes of the table are valid: each refusal is due to the one change its row makes.
+// (Loads only: the Simulation is not stepped; the coupled one packs its spheres, ~1 s.)
+TEST(Refusals, BaseScenesAreAccepted) {
+  const auto dir = fresh_dir("refusal_bases");
+  const std::vector<std::pair<std::string, std::string>> bases = {
+      {"fs", free_surface_scene()}, {"dem", dem_scene()}, {"mini", coupled_scene()}};
+  for (const auto& [name, text] : bases) {
+    SCOPED_TRACE(name);
+    std::ofstream(dir / (name + ".toml")) << text;
+    // --stop-at at t = 0: builds the run and stops before the first step (exit 130)
+    const fs::path log = dir / (name + ".log");
+    EXPECT_EQ(run({"--scene", (dir / (name + ".toml")).string(), "--out", (dir / name).string(), "--no-plots", "--stop-at",
+                   "1e-9"},
+                  log),
+              130)
+        << slurp(log);
+  }
+  fs::remove_all(dir);
+}
