@@ -1,4 +1,5 @@
-// Dam break against Martin & Moyce (1952): convergence with resolution, the invariants over a
+// Dam break against Martin & Moyce (1952): convergence with resolution (front Z, Table 2; residual
+// height H at the back wall, Table 6, with why its one-column measure grows with resolution), the invariants over a
 // whole run, and the hard case (real viscosity of water, the surge hitting the far wall).
 //
 // Every run here is the Martin & Moyce case (a = 0.05715 m, n^2 = 2) with water at its real
@@ -47,6 +48,19 @@ DamBreakSetup case_at(double cells_per_a) {
   return s;
 }
 
+// Residual height H over the band of columns within `width` [m] of the back wall (at least one
+// column), from a frame: the same measure at every resolution, unlike the library's H (the one
+// column next to the wall, dx/2 from it).
+double band_height(const ActiveCells& a, const DamBreakSetup& s, double width) {
+  const int nb = std::max(1, int(std::lround(width / a.dx)));
+  int ny = 0;
+  for (const auto& c : a.ijk) ny = std::max(ny, c[1] + 1);
+  double h = 0.0;
+  for (std::size_t k = 0; k < a.ijk.size(); ++k)
+    if (a.ijk[k][0] < nb) h += a.fill[k];
+  return h / (double(ny) * nb) * a.dx / (s.n2 * s.a);
+}
+
 void expect_invariants(const DamBreakResult& r, const char* what) {
   EXPECT_TRUE(r.finite) << what;
   EXPECT_LT(r.max_mass_drift, 1e-10) << what;
@@ -61,22 +75,64 @@ TEST(DamBreak, ConvergesToMartinMoyce) {
   const auto refh = read_reference(kHeight, "MM_table6", "tau", "H");
   const std::vector<double> res = {8, 16, 32, 64};
   std::vector<DamBreakResult> runs;
+  std::vector<std::vector<std::array<double, 2>>> bands;  // (tau, H) over the a/8 next to the back wall
   for (double n : res) {
-    runs.push_back(run_dam_break(case_at(n)));
+    DamBreakSetup s = case_at(n);
+    s.frame_dT = s.sample_dT;
+    bands.emplace_back();
+    runs.push_back(run_dam_break(s, {}, [&](const DamBreakSample& m, const ActiveCells& a) {
+      bands.back().push_back({m.tau, band_height(a, s, s.a / 8)});
+    }));
     expect_invariants(runs.back(), "convergence run");
   }
   const auto fine = front_curve(runs.back());
-  std::vector<double> err_ref, err_fine;
+  std::vector<double> err_ref, err_fine, err_h;
   std::printf("  a/dx   RMS(Z) vs MM (T<=3, gate delay %.3f)   unshifted   RMS(H) vs MM   RMS(Z) vs finest   wall s\n", kGateDelayT);
   for (std::size_t k = 0; k < res.size(); ++k) {
     const auto fc = front_curve(runs[k]);
     err_ref.push_back(rms_error(fc, ref, 3.0, kGateDelayT));
     const double unshifted = rms_error(fc, ref, 3.0, 0.0);
     const double eh = rms_error(height_curve(runs[k]), refh, 3.0 / std::sqrt(2.0), kGateDelayT / std::sqrt(2.0));
+    err_h.push_back(eh);
     err_fine.push_back(k + 1 < res.size() ? rms_difference(fc, fine, 0.2, 3.0, 0.02) : 0.0);
     std::printf("  %4g   %.4f                                 %.4f      %.4f         %.4f             %.2f\n", res[k], err_ref[k], unshifted, eh,
                 err_fine[k], runs[k].wall_seconds);
   }
+  // Residual height H at the back wall against Martin & Moyce Table 6 (tau <= 2.12, 9 points), with
+  // the same gate delay; the signed errors H_sim - H_MM per reference point, shifted and unshifted.
+  auto h_at = [](const std::vector<std::array<double, 2>>& c, double x) {
+    for (std::size_t i = 1; i < c.size(); ++i)
+      if (c[i - 1][0] <= x && c[i][0] >= x) return c[i - 1][1] + (c[i][1] - c[i - 1][1]) * (x - c[i - 1][0]) / (c[i][0] - c[i - 1][0]);
+    return double(NAN);
+  };
+  for (std::size_t k = 0; k < res.size(); ++k) {
+    const auto c = height_curve(runs[k]);
+    for (double shift : {kGateDelayT / std::sqrt(2.0), 0.0}) {
+      std::printf("  a/dx %2g, %s H_sim - H_MM:", res[k], shift > 0 ? "shifted  " : "unshifted");
+      for (const auto& r : refh)
+        if (r[0] <= 3.0 / std::sqrt(2.0)) std::printf(" %+.3f@%.2f", h_at(c, r[0] - shift) - r[1], r[0]);
+      std::printf("  RMS %.4f\n", rms_error(c, refh, 3.0 / std::sqrt(2.0), shift));
+    }
+  }
+  // The simulated column stands higher than the experiment's at every point (drains more slowly),
+  // increasingly so with time. The reference gives no scatter (2-digit values, +-0.005), so the
+  // bound is the measured value with a margin: RMS(H) 0.075, 0.080, 0.083, 0.091 at a/dx = 8 .. 64,
+  // bound 0.11; a column that kept its height (H = 1 throughout) scores 0.31.
+  for (std::size_t k = 0; k < res.size(); ++k) EXPECT_LT(err_h[k], 0.11) << "RMS(H) at a/dx = " << res[k];
+  // Why RMS(H) grows with resolution: the library's H is the fill of the ONE column next to the
+  // back wall, whose width dx shrinks with resolution (a/8 .. a/64) towards the liquid held back by
+  // the no-slip wall (boundary layer sqrt(nu t) ~ 0.4 mm at t = 0.15 s, against dx = 0.9 mm at
+  // a/dx = 64). Measured over a fixed band of a/8 next to the wall instead, the error falls with
+  // resolution (0.075, 0.070, 0.053, 0.041; unshifted 0.049, 0.039, 0.021, 0.011): the growth is
+  // the measure's, not the collapse's. Asserted: the band error falls at each refinement, and the
+  // finest is within 0.06 (measured 0.041; margin 0.02, above the 0.012 gained from a/dx = 32 to 64).
+  std::vector<double> err_band;
+  for (std::size_t k = 0; k < res.size(); ++k) {
+    err_band.push_back(rms_error(bands[k], refh, 3.0 / std::sqrt(2.0), kGateDelayT / std::sqrt(2.0)));
+    std::printf("  a/dx %2g  RMS(H) over the a/8 next to the back wall %.4f (one column: %.4f)\n", res[k], err_band[k], err_h[k]);
+  }
+  for (std::size_t k = 1; k < res.size(); ++k) EXPECT_LT(err_band[k], err_band[k - 1]) << "a/dx = " << res[k];
+  EXPECT_LT(err_band.back(), 0.06);
   // Error against the experiment falls with resolution, the finest is within 0.15.
   for (std::size_t k = 1; k < res.size(); ++k) EXPECT_LT(err_ref[k], err_ref[k - 1]) << "a/dx = " << res[k];
   EXPECT_LT(err_ref.back(), 0.15);
@@ -126,3 +182,4 @@ TEST(DamBreak, FloatKeepsMassAndInvariants) {
   const auto ref = read_reference(kFront, "MM_table2", "T", "Z");
   EXPECT_LT(rms_error(front_curve(r), ref, 3.0, kGateDelayT), 0.35);
 }
+

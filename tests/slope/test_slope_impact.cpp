@@ -63,8 +63,8 @@ int run_scene(const fs::path& dir, const std::string& scene) {
 
 }  // namespace
 
-TEST(SlopeImpact, LoadIsSumOfPartsAndStartsWithTheFront) {
-  const auto t = col("time"), ft = col("force_total"), fs_ = col("force_solid"), ff = col("force_fluid"), front = col("front");
+TEST(SlopeImpact, LoadStartsWithTheFront) {
+  const auto t = col("time"), ft = col("force_total"), front = col("front");
   ASSERT_GT(t.size(), 100u);
   const double barrier = 0.6, dx = 0.02;
   std::size_t before = 0, loaded = 0;
