@@ -1,6 +1,7 @@
 // Dam break against Martin & Moyce (1952): convergence with resolution (front Z, Table 2; residual
-// height H at the back wall, Table 6, with why its one-column measure grows with resolution), the invariants over a
-// whole run, and the hard case (real viscosity of water, the surge hitting the far wall).
+// height H at the back wall, Table 6, and why its one-column measure grows with resolution), the
+// invariants over a whole run, and the hard case (real viscosity of water, the surge hitting the
+// far wall).
 //
 // Every run here is the Martin & Moyce case (a = 0.05715 m, n^2 = 2) with water at its real
 // viscosity (1e-3 Pa s, so tau - 1/2 = 2e-5 ... 2e-4 over the resolutions) on TRT + Smagorinsky
