@@ -26,6 +26,7 @@
 
 #include "coupling/fines/fines_model.hpp"
 #include "coupling/psm/psm_coupler.hpp"
+#include "coupling/watchdog_error.hpp"
 #include "dem/dem_system.hpp"
 #include "lbm/fluid_solver.hpp"
 #include "lbm/units.hpp"

@@ -31,7 +31,17 @@ void CoupledStepT<Fluid>::choose_substeps() {
 template <class Fluid>
 void CoupledStepT<Fluid>::update_coverage() {
   const auto t0 = detail::clock::now();
-  psm_.build(dem_.particles());
+  // A particle state gone non-finite between two records (fluid forces blown up) must stop the run
+  // here, with where and why: the coverage would turn its position into cell indices out of the grid.
+  const dem::Particles& P = dem_.particles();
+  for (std::size_t i = 0; i < P.size(); ++i)
+    if (!std::isfinite(P.x[i].x + P.x[i].y + P.x[i].z)) {
+      throw WatchdogError("watchdog: step " + std::to_string(fluid_.steps_done()) + ", t = " +
+                          std::to_string(units_.steps_to_time(double(fluid_.steps_done()))) + " s: particle id " +
+                          std::to_string(P.id[i]) + " has a non-finite position before the coverage. Likely cause: the "
+                          "fluid forces on it are non-finite (the fluid blew up: lower time.lattice_velocity or dt)");
+    }
+  psm_.build(P);
   times_.coverage += detail::since(t0);
 }
 

@@ -9,6 +9,7 @@
 
 #include "coupling/coupled_step.hpp"
 #include "coupling/scene.hpp"
+#include "coupling/watchdog_error.hpp"
 #include "dem/dem_system.hpp"
 #include "lbm/units.hpp"
 
@@ -20,12 +21,6 @@ class StateReader;
 namespace coupling {
 
 class SimulationError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
-
-// A run that went numerically wrong: where and why.
-class WatchdogError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };

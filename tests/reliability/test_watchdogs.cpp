@@ -139,20 +139,17 @@ TEST(Watchdogs, CoupledParticleOverlap) {
   fs::remove_all(dir);
 }
 
-// DISABLED, a finding (issue 20 item 3): the coupled scene blown up the same physical way as
-// FreeSurfaceNonFinite (max_velocity 0.05 m/s: dt = 40 ms, records every 0.3 s) does not stop with
-// exit 3 but crashes with SIGSEGV (exit -11) in coupling::psm::PsmCouplerOf<double>::build: the
-// non-finite fluid forces make the particle positions non-finite within the record interval, and
-// build() turns them into cell ranges (int(floor(NaN)) is undefined) that index outside the grid,
-// before any record can run the watchdog. Needs a library change (a finiteness check of the
-// particle state at the top of the coupled step or of build(), throwing WatchdogError).
-TEST(Watchdogs, DISABLED_CoupledNonFinite) {
+// Non-finite in a coupled run, the physical route of FreeSurfaceNonFinite (max_velocity 0.05 m/s:
+// dt = 40 ms, records every 0.3 s). The fluid forces go non-finite between two records and with them
+// the particle positions; the coupled step must stop before the coverage turns them into cell
+// indices (it crashed with SIGSEGV in PsmCouplerOf::build before that check, found by this test).
+TEST(Watchdogs, CoupledNonFinite) {
   const auto dir = fresh_dir("wd_coupled_nan");
   std::string text = coupled_scene("0.6");
   replace(text, "max_velocity = 4.0", "max_velocity = 0.05");
   replace(text, "interval = 0.005", "interval = 0.3");
   const Trip t = run_to_trip(dir, "nan", text);
-  expect_trip(t, dir / "nan", {"non-finite"}, "dem/particles/x");
+  expect_trip(t, dir / "nan", {"non-finite", "particle id", "before the coverage"}, "dem/particles/x");
   fs::remove_all(dir);
 }
 
