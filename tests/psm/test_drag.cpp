@@ -5,11 +5,14 @@
 // the sphere is F_p = f (1 - phi) L^3 and K = F_p / ((1 - phi) 6 pi mu a U_s).
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <fstream>
 #include <map>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "psm_fixture.hpp"
 
@@ -90,38 +93,70 @@ double tau_env() {
 
 }  // namespace
 
-// The CTest set: d ~ 12 at three solid fractions (5%) and d ~ 8 (10%).
-// With B = E (lbm/psm/solid_coverage.hpp, Weighting) it passes: +1.7, +1.0, +0.0% at d ~ 12 and
-// -2.1, -8.8% at d ~ 8; the Noble-Torczynski weighting under-predicts K by 5-11% (d ~ 12) and
-// 12-23% (d ~ 8) at tau = 1 and fails (docs/psm.md).
+// Tolerances from the resolution study of docs/accuracy_cost.md ("Drag, Zick & Homsy", B = E, tau = 1,
+// |K/K_ZH - 1| with the sign):
+//   d       4.0     6.0     7.9     11.9    15.9                    (phi = 0.064)
+//           -20.6%  -7.2%   -2.1%   +1.2%   +2.0%
+//   d               6.0     8.2     11.9    15.6                    (phi = 0.216)
+//                   -21.6%  -8.8%   +1.0%   +1.8%
+// Below d ~ 12 the drag converges from below: the deficit against the d >= 12 plateau falls at order
+// 2.3-3.1 (4 -> 6 -> 8); from d ~ 12 on it overshoots by 1-2% (the boundary cells act in proportion
+// to their solid fraction). Hence:
+//   d ~ 12: |error| <= 2.5%, the largest |error| over d = 12-16 (2.0%) plus 0.5% for the sub-cell
+//           position of the sphere (not varied in the study);
+//   d ~ 8:  the deficit bounded by second order from the d = 6 row, e(d) >= e(6) (6/d)^2
+//           (-4.1% at phi 0.064, d 7.94; -11.6% at phi 0.216, d 8.19), and at most the plateau's
+//           overshoot above (+2.5%).
+// Measured with B = E: +1.66, +1.04, +0.02% at d ~ 12 and -2.11, -8.75% at d ~ 8; the
+// Noble-Torczynski weighting (-5.4 ... -11.2% at d ~ 12, -12.6 / -23.1% at d ~ 8, docs/psm.md) fails.
 TEST(PsmDrag, ZickHomsySimpleCubic) {
   const auto ref = zick_homsy();
   ASSERT_GE(ref.size(), 5u);
-  struct Case { double phi; int L; double tol; };
+  // lo, hi: the accepted range of K/K_ZH - 1
+  struct Case { double phi; int L; double lo, hi; };
+  auto d_of = [](const Case& c) { return c.L * std::cbrt(6.0 * c.phi / pi); };
+  constexpr double kPlateau = 0.025;
+  const double e6_064 = -0.072, e6_216 = -0.216;  // the d = 6 rows of the study
+  auto d8 = [&](double phi, int L, double e6) {
+    Case c{phi, L, 0, kPlateau};
+    const double d = d_of(c);
+    c.lo = e6 * (6.0 / d) * (6.0 / d);
+    return c;
+  };
 #ifdef DEBRIS_PSM_LONG
-  const std::vector<Case> cases = {{0.064, 25, 0.05}, {0.125, 20, 0.05}, {0.216, 17, 0.05}, {0.343, 14, 0.05},
-                                   {0.064, 32, 0.05}, {0.125, 26, 0.05}, {0.216, 21, 0.05},
-                                   {0.064, 16, 0.10}, {0.125, 13, 0.10}, {0.216, 11, 0.10}};
+  const std::vector<Case> cases = {{0.064, 25, -kPlateau, kPlateau}, {0.125, 20, -kPlateau, kPlateau},
+                                   {0.216, 17, -kPlateau, kPlateau}, {0.343, 14, -0.05, 0.05},
+                                   {0.064, 32, -kPlateau, kPlateau}, {0.125, 26, -kPlateau, kPlateau},
+                                   {0.216, 21, -kPlateau, kPlateau},
+                                   d8(0.064, 16, e6_064), {0.125, 13, -0.10, 0.10}, d8(0.216, 11, e6_216)};
 #else
-  const std::vector<Case> cases = {{0.064, 25, 0.05}, {0.125, 20, 0.05}, {0.216, 17, 0.05},
-                                   {0.064, 16, 0.10}, {0.216, 11, 0.10}};
+  const std::vector<Case> cases = {{0.064, 25, -kPlateau, kPlateau}, {0.125, 20, -kPlateau, kPlateau},
+                                   {0.216, 17, -kPlateau, kPlateau}, d8(0.064, 16, e6_064), d8(0.216, 11, e6_216)};
 #endif
-  const char* only = std::getenv("DEBRIS_PSM_ONLY_L");  // sensitivity runs: one box size
+  // DEBRIS_PSM_ONLY_L (sensitivity runs) keeps one box size; a value that matches no case fails
+  // rather than passing with nothing run.
+  const char* only = std::getenv("DEBRIS_PSM_ONLY_L");
+  int run = 0;
   for (const auto& cs : cases) {
     if (only && std::atoi(only) != cs.L) continue;
+    ++run;
     const auto r = drag(cs.L, cs.phi, tau_env());
     const double Kref = ref.at(cs.phi);
-    const double d = cs.L * std::cbrt(6.0 * cs.phi / pi);
-    std::printf("[zick-homsy] phi = %.3f  d/dx = %5.2f  L = %d  K = %7.3f  K_ZH = %7.3f  error %+6.2f%%  (force balance %.5f, %ld steps)\n",
-                cs.phi, d, cs.L, r.K, Kref, 100.0 * (r.K / Kref - 1.0), r.balance, r.steps);
-    EXPECT_NEAR(r.K / Kref, 1.0, cs.tol) << "phi " << cs.phi << " d " << d;
+    const double d = d_of(cs), e = r.K / Kref - 1.0;
+    std::printf("[zick-homsy] phi = %.3f  d/dx = %5.2f  L = %d  K = %7.3f  K_ZH = %7.3f  error %+6.2f%% (accepted %+.1f%% ... %+.1f%%)  (force balance %.5f, %ld steps)\n",
+                cs.phi, d, cs.L, r.K, Kref, 100.0 * e, 100.0 * cs.lo, 100.0 * cs.hi, r.balance, r.steps);
+    EXPECT_GE(e, cs.lo) << "phi " << cs.phi << " d " << d;
+    EXPECT_LE(e, cs.hi) << "phi " << cs.phi << " d " << d;
     EXPECT_NEAR(r.balance, 1.0, 1e-3);  // steady: the sphere carries the whole driving force
   }
+  if (only) EXPECT_GT(run, 0) << "DEBRIS_PSM_ONLY_L=" << only << " matches no box size of the set";
 }
 
 // Single sphere, dilute periodic array: Stokes drag with Hasimoto's (1959) periodic correction,
 // K = 1 / (1 - 1.7601 phi^(1/3) + phi - 1.5593 phi^2) (Sangani & Acrivos 1982 expansion, SC).
-// B = E: -0.7% at d = 8 (NT weighting: -7.3%).
+// B = E: -0.7% at d = 8 (NT weighting: -7.3%). Accepted: the d ~ 8 band of the phi = 0.064 row
+// above, [-7.2% (6/8)^2, +2.5%] = [-4.1%, +2.5%] (the deficit at d ~ 8 grows with phi: -0.7, -2.1,
+// -8.8% at phi 0.008, 0.064, 0.216, so the phi = 0.064 bound holds a fortiori).
 TEST(PsmDrag, SingleSphereStokesHasimoto) {
 #ifdef DEBRIS_PSM_LONG
   const int L = 48;
@@ -135,5 +170,6 @@ TEST(PsmDrag, SingleSphereStokesHasimoto) {
   const double Kh = 1.0 / (1.0 - 1.7601 * std::cbrt(phi) + phi - 1.5593 * phi * phi);
   std::printf("[stokes] d = %.0f, L = %d, phi = %.5f: K = %.4f, Hasimoto K = %.4f, error %+.2f%%\n", d, L, phi, r.K, Kh,
               100.0 * (r.K / Kh - 1.0));
-  EXPECT_NEAR(r.K / Kh, 1.0, 0.05);
+  EXPECT_GE(r.K / Kh - 1.0, std::min(-0.025, -0.072 * (6.0 / d) * (6.0 / d)));  // d = 12 (long set): the plateau
+  EXPECT_LE(r.K / Kh - 1.0, 0.025);
 }
