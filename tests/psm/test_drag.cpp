@@ -149,7 +149,9 @@ TEST(PsmDrag, ZickHomsySimpleCubic) {
     EXPECT_LE(e, cs.hi) << "phi " << cs.phi << " d " << d;
     EXPECT_NEAR(r.balance, 1.0, 1e-3);  // steady: the sphere carries the whole driving force
   }
-  if (only) EXPECT_GT(run, 0) << "DEBRIS_PSM_ONLY_L=" << only << " matches no box size of the set";
+  if (only) {
+    EXPECT_GT(run, 0) << "DEBRIS_PSM_ONLY_L=" << only << " matches no box size of the set";
+  }
 }
 
 // Single sphere, dilute periodic array: Stokes drag with Hasimoto's (1959) periodic correction,
