@@ -27,10 +27,12 @@
 //    sums over 2000 steps; the far wall takes an impulse of ~33):
 //    * an interface cell evolves the whole cell's density rho (gravity rho g, the atmosphere's R,
 //      the unweighted wall exchange) while the liquid holds m = eps rho of it: the gas fraction's
-//      momentum D = sum (rho - m) u changes by -57 / -66 and the non-uniform part of R
-//      (datum and u^2 terms; the uniform rho_G part cancels over the closed surface) is -50 / -54:
-//      these nearly cancel; the wall exchange of the gas fractions, W_gauge - wall_force (what the
-//      fill weighting removes), is 8.5 / 15.0;
+//      momentum D = sum (rho - m) u changes by -57 / -66 (x) and the non-uniform part of R is -50 / -54
+//      (the uniform rho_G part cancels over the closed surface of links: sum w_i c_i over the links
+//      leaving any set of cells vanishes): its dynamic terms rho_G (4.5 (c_i.u)^2 - 1.5 u^2) give
+//      -51 (x) / -21 (z), nearly D's change, and its hydrostatic datum +1.5 (x) / +40 (z), nearly
+//      the gas fractions' weight g sum (rho - m) = -46 (z); the wall exchange of the gas fractions,
+//      W_gauge - wall_force (what the fill weighting removes), is 8.5 / 15.0 (x);
 //    * conversions and the excess distribution move mass without its momentum: they change P by
 //      0.28 / -0.99 (2.8 / 5.7 summed in absolute value), each step within u_max (3 sum|excess| +
 //      |pool|), the bound of moving that mass between cells of speed <= u_max (asserted);
