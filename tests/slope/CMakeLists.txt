@@ -2,7 +2,8 @@
 debris_add_test(test_slope_impact SOURCES test_slope_impact.cpp LIBS debris_io TIMEOUT 900)
 target_compile_definitions(test_slope_impact PRIVATE SLOPE_IMPACT_EXE="$<TARGET_FILE:slope_impact>")
 add_dependencies(test_slope_impact slope_impact)
-# The study's trends (issue 7), outside CTest (hours on 2 cores): cases 2 and 6 of the sweep.
+# The study's trends, outside CTest (hours on 2 cores; docs/testing.md): cases 2 and 6 of the sweep,
+# an ensemble of $SLOPE_TRENDS_REALISATIONS packings each, compared by their means and standard errors.
 #   cmake --build build --target test_slope_trends && ./build/tests/slope/test_slope_trends
 add_executable(test_slope_trends test_slope_trends.cpp)
 target_link_libraries(test_slope_trends PRIVATE GTest::gtest_main debris_flags)
