@@ -87,11 +87,13 @@ DemSetup build_dem(const scene::Scene& s) {
   if (s.effects.rolling_friction)
     prm.rolling = s.particles.rolling == "cdt" ? dem::RollingModel::cdt : dem::RollingModel::epsd2;
   if (s.effects.breakage) {
-    prm.breakage.criterion = dem::BreakageCriterion::max_normal_force;
+    const bool impact = s.particles.breakage_criterion == "impact_force";
+    prm.breakage.criterion = impact ? dem::BreakageCriterion::impact_force : dem::BreakageCriterion::max_normal_force;
     prm.breakage.crushing_strength = s.particles.crushing_strength;
     prm.breakage.weibull_modulus = s.particles.weibull_modulus;
     prm.breakage.seed = s.particles.seed;
     prm.breakage.force_scale = std::pow(s.particles.young_scale, -0.4);  // dem/README.md: impact peaks ~ s^(2/5)
+    prm.breakage.stiffness_ratio = 1.0 / s.particles.young_scale;        // impact_force: the real modulus
   }
   // coarse graining (packing = table2): diameters x k, counts / k^3, so every volume ratio (and
   // the Table 2 v_fines) is kept; k = 1 is the paper's grain size

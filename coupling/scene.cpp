@@ -164,6 +164,7 @@ Scene parse_scene(const SceneReader& reader) {
     if (s.effects.breakage) {
       s.particles.crushing_strength = pt.number("crushing_strength", positive, "Pa");
       s.particles.weibull_modulus = pt.number_or("weibull_modulus", 0.0, non_negative, "");
+      s.particles.breakage_criterion = pt.choice_or("breakage_criterion", "max_normal_force", {"max_normal_force", "impact_force"});
     }
     s.particles.frame_interval = pt.number_or("frame_interval", 0.0, non_negative, "s");
     pt.finish();

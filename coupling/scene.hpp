@@ -92,6 +92,7 @@ struct ParticleSet {
   std::string rolling = "epsd2";       // epsd2 | cdt, with effects.rolling_friction
   double crushing_strength = 0.0;      // Pa, with effects.breakage: F_c = sigma_c d^2
   double weibull_modulus = 0.0;        // 0: every particle has sigma_c
+  std::string breakage_criterion = "max_normal_force";  // | impact_force (dem/breakage.hpp)
   double frame_interval = 0.0;         // s between particle frames; 0: 10 per run
 };
 

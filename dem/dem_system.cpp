@@ -17,9 +17,9 @@ System::System(std::vector<Material> materials, std::vector<Wall> walls, Paramet
     if (w.material < 0 || w.material >= static_cast<int>(mats_.size()))
       throw std::invalid_argument("wall '" + w.name + "': material id " + std::to_string(w.material) +
                                   " out of range (0.." + std::to_string(mats_.size() - 1) + ")");
-  if (prm_.breakage.criterion == BreakageCriterion::max_normal_force && !(prm_.breakage.crushing_strength > 0.0))
+  if (prm_.breakage.criterion != BreakageCriterion::none && !(prm_.breakage.crushing_strength > 0.0))
     throw std::invalid_argument("breakage: crushing_strength = " + std::to_string(prm_.breakage.crushing_strength) +
-                                " (accepted: > 0 Pa when the max_normal_force criterion is on)");
+                                " (accepted: > 0 Pa when a breakage criterion is on)");
 }
 
 std::uint64_t System::add_particle(const ParticleInit& in) {
@@ -161,10 +161,11 @@ void System::advance(int n_steps, double dt) {
 }
 
 void System::compute_forces(double dt) {
+  const bool impact = prm_.breakage.criterion == BreakageCriterion::impact_force;
   switch (prm_.rolling) {
-    case RollingModel::none: compute_forces_impl<RollingModel::none>(dt); break;
-    case RollingModel::epsd2: compute_forces_impl<RollingModel::epsd2>(dt); break;
-    case RollingModel::cdt: compute_forces_impl<RollingModel::cdt>(dt); break;
+    case RollingModel::none: impact ? compute_forces_impl<RollingModel::none, true>(dt) : compute_forces_impl<RollingModel::none, false>(dt); break;
+    case RollingModel::epsd2: impact ? compute_forces_impl<RollingModel::epsd2, true>(dt) : compute_forces_impl<RollingModel::epsd2, false>(dt); break;
+    case RollingModel::cdt: impact ? compute_forces_impl<RollingModel::cdt, true>(dt) : compute_forces_impl<RollingModel::cdt, false>(dt); break;
   }
   forces_valid_ = true;
 }
@@ -175,7 +176,7 @@ void System::compute_forces(double dt) {
 // thread applies, in thread order, the spills that target its block. Each sum is therefore
 // accumulated in an order fixed by the list and the thread count: no races, no atomics, and
 // bitwise-reproducible runs for a given thread count.
-template <RollingModel R>
+template <RollingModel R, bool Impact>
 void System::compute_forces_impl(double dt) {
   const std::int64_t n = static_cast<std::int64_t>(p_.size());
   const int nthreads = threads_for(p_.size());
@@ -229,6 +230,8 @@ void System::compute_forces_impl(double dt) {
   const Vec3 g = prm_.gravity;
   const Wall* walls = walls_.data();
   const double eta_r2 = 2.0 * prm_.rolling_damping;
+  const double y_real = prm_.breakage.stiffness_ratio;  // Impact: real / simulated modulus
+  const std::uint8_t* __restrict brk = p_.breakable.data();
 
 #pragma omp parallel num_threads(nthreads)
   {
@@ -273,6 +276,11 @@ void System::compute_forces_impl(double dt) {
         const Vec3 vr = vi - vj;
         const double vn = dot(vr, nrm);
         const NormalContact c = hertz_normal(pp.y_eff, pp.g_eff, pp.gn_coef, pp.gt_coef, reff, meff, dn, vn);
+        double fb = c.fn;  // breaking force (dem/breakage.hpp)
+        if constexpr (Impact) {  // the first step(s) of an impact: the overlap is within two steps of approach
+          if (vn < 0.0 && (brk[i] | brk[j]) && dn < -2.0 * vn * dt)
+            fb = std::max(fb, hertz_peak_force(meff, reff, y_real * pp.y_eff, -vn));
+        }
         const double cri = ri - 0.5 * dn, crj = rj - 0.5 * dn;
         const Vec3 wr = cri * wi + crj * wj;
         const Vec3 vtr = vr - vn * nrm - cross(wr, nrm);
@@ -293,13 +301,13 @@ void System::compute_forces_impl(double dt) {
         }
         fi += fij;
         ti += ti_c;
-        fmi = std::max(fmi, c.fn);
+        fmi = std::max(fmi, fb);
         if (j < hi) {
           F[j] -= fij;
           TQ[j] += tj_c;
-          FNM[j] = std::max(FNM[j], c.fn);
+          FNM[j] = std::max(FNM[j], fb);
         } else {
-          spill.push_back({j, c.fn, -fij, tj_c});
+          spill.push_back({j, fb, -fij, tj_c});
         }
       }
       // walls: rigid, immobile; R* = r_i, m* = m_i
@@ -317,6 +325,10 @@ void System::compute_forces_impl(double dt) {
         const PairProperties& pp = row[walls[k].material];
         const double vn = dot(vi, nrm);
         const NormalContact c = hertz_normal(pp.y_eff, pp.g_eff, pp.gn_coef, pp.gt_coef, ri, mi, dn, vn);
+        double fb = c.fn;
+        if constexpr (Impact) {
+          if (vn < 0.0 && brk[i] && dn < -2.0 * vn * dt) fb = std::max(fb, hertz_peak_force(mi, ri, y_real * pp.y_eff, -vn));
+        }
         const double cri = ri - 0.5 * dn;
         const Vec3 vtr = vi - vn * nrm - cross(cri * wi, nrm);
         const Vec3 ft = tangential_history(wshear[e], vtr, nrm, dt, c.kt, c.gamma_t, pp.friction, c.fn);
@@ -329,7 +341,7 @@ void System::compute_forces_impl(double dt) {
           ti += rolling_cdt(wi, nrm, ri, pp.rolling_friction, c.fn_elastic);
         }
         fi += fw;
-        fmi = std::max(fmi, c.fn);
+        fmi = std::max(fmi, fb);
         wf[k] -= fw;
         ++wc[k];
       }
@@ -368,7 +380,8 @@ void System::compute_forces_impl(double dt) {
 void System::apply_breakage() {
   if (prm_.breakage.criterion == BreakageCriterion::none) return;
   const std::size_t n = p_.size();
-  const double fs = prm_.breakage.force_scale;
+  // impact_force compares the forces as they are (the impact peaks are already at the real stiffness)
+  const double fs = prm_.breakage.criterion == BreakageCriterion::max_normal_force ? prm_.breakage.force_scale : 1.0;
   std::vector<std::uint8_t> keep;
   for (std::size_t i = 0; i < n; ++i) {
     if (!p_.breakable[i] || !(fs * p_.fn_max[i] > p_.crush_force[i])) continue;

@@ -106,7 +106,7 @@ class System {
 
  private:
   void compute_forces(double dt);
-  template <RollingModel R>
+  template <RollingModel R, bool Impact>
   void compute_forces_impl(double dt);
   void rebuild();
   void apply_breakage();

@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <string>
 #include <numbers>
 #include <set>
 
@@ -11,13 +13,24 @@
 #include "dem/material.hpp"
 #include "dem_test_util.hpp"
 
+namespace {
+
+// The Table 1 materials and the indices of the unbreakable, breakable and wall materials.
+struct Table1 {
+  std::vector<dem::Material> mats = dem::load_materials(std::string(DEBRIS_SOURCE_DIR) + "/data/materials/table1.toml");
+  int U = static_cast<int>(dem::material_index(mats, "unbreakable"));
+  int B = static_cast<int>(dem::material_index(mats, "breakable"));
+  int W = static_cast<int>(dem::material_index(mats, "wall"));
+};
+
+}  // namespace
+
 TEST(Breakage, HitParticlesBreakOthersSurvive) {
   // Table 1 materials at their real stiffness; 4 breakable grains on the bed, two are hit
   // by falling coarse spheres at 2 m/s, two are not.
-  const auto mats = dem::load_materials(std::string(DEBRIS_SOURCE_DIR) + "/data/materials/table1.toml");
-  const int U = static_cast<int>(dem::material_index(mats, "unbreakable"));
-  const int B = static_cast<int>(dem::material_index(mats, "breakable"));
-  const int W = static_cast<int>(dem::material_index(mats, "wall"));
+  const Table1 t1;
+  const auto& mats = t1.mats;
+  const int U = t1.U, B = t1.B, W = t1.W;
   const double rb = 0.006, ru = 0.01, v0 = 2.0;
   // peak force of the hit (analytic Hertz, coarse on grain) to place sigma_c between the
   // static load of a grain (~0.02 N) and the impact
@@ -65,10 +78,9 @@ TEST(Breakage, HitParticlesBreakOthersSurvive) {
 // Young's modulus scaled by 1e-3: impact forces drop by (1e-3)^(2/5) = 0.063, so nothing breaks
 // at F_c = 0.2 F_hit unless force_scale = s^(-2/5) restores the real-stiffness peak.
 TEST(Breakage, YoungScaleCompensation) {
-  const auto mats = dem::load_materials(std::string(DEBRIS_SOURCE_DIR) + "/data/materials/table1.toml");
-  const int U = static_cast<int>(dem::material_index(mats, "unbreakable"));
-  const int B = static_cast<int>(dem::material_index(mats, "breakable"));
-  const int W = static_cast<int>(dem::material_index(mats, "wall"));
+  const Table1 t1;
+  const auto& mats = t1.mats;
+  const int U = t1.U, B = t1.B, W = t1.W;
   const double rb = 0.006, ru = 0.01, v0 = 2.0, s_young = 1e-3;
   const dem::PairTable pt(mats);
   const double mb = mats[B].density * 4.0 / 3.0 * std::numbers::pi * rb * rb * rb;
@@ -86,6 +98,78 @@ TEST(Breakage, YoungScaleCompensation) {
     s.add_particle({{0, 0, 2 * rb + ru + 1e-4}, ru, U, false, {0, 0, -v0}});
     s.advance(5000, 2e-6);  // 10 ms: longer than the whole (softened) contact
     EXPECT_EQ(s.broken_volume() > 0.0, fscale > 1.0) << "force_scale " << fscale;
+  }
+}
+
+// impact_force (dem/breakage.hpp): with Young's modulus scaled by 1e-3 the grain hit at v0 breaks
+// iff the Hertz peak of that impact at the real stiffness exceeds F_c. The approach speed at the
+// contact's first step differs from v0 by gravity over the 1e-4 m gap (0.03%) and that step's
+// deceleration (< 1%), and F_max ~ v^(6/5): F_c at 0.97 / 1.03 of the peak must break / spare it.
+TEST(Breakage, ImpactForceBreaksAtTheRealStiffnessPeak) {
+  const Table1 t1;
+  const auto& mats = t1.mats;
+  const int U = t1.U, B = t1.B, W = t1.W;
+  const double rb = 0.006, ru = 0.01, v0 = 2.0, s_young = 1e-3;
+  const dem::PairTable pt(mats);  // the real stiffness
+  const double mb = mats[B].density * 4.0 / 3.0 * std::numbers::pi * rb * rb * rb;
+  const double mu_ = mats[U].density * 4.0 / 3.0 * std::numbers::pi * ru * ru * ru;
+  const double f_hit = dem::hertz_peak_force(mb * mu_ / (mb + mu_), rb * ru / (rb + ru), pt(U, B).y_eff, v0);
+  for (double margin : {0.97, 1.03}) {
+    dem::Parameters prm;
+    prm.young_scale = s_young;
+    prm.breakage.criterion = dem::BreakageCriterion::impact_force;
+    prm.breakage.crushing_strength = margin * f_hit / (4 * rb * rb);
+    prm.breakage.stiffness_ratio = 1.0 / s_young;
+    prm.time_step.expected_impact_speed = v0;
+    dem::System s(mats, {dem::make_plane("bed", {0, 0, 0}, {0, 0, 1}, W)}, prm);
+    s.add_particle({{0, 0, rb}, rb, B, true});
+    s.add_particle({{0, 0, 2 * rb + ru + 1e-4}, ru, U, false, {0, 0, -v0}});
+    double force = 0.0;
+    for (int k = 0; k < 5000 && s.broken_volume() == 0.0; ++k) {
+      s.step(2e-6);
+      for (const auto& e : s.take_breakage_events()) force = e.force;
+    }
+    std::printf("[breakage] impact: F_c = %.2f F_hit (%.4g N): %s%s\n", margin, margin * f_hit,
+                s.broken_volume() > 0 ? "broke at " : "survived", s.broken_volume() > 0 ? std::to_string(force).c_str() : "");
+    EXPECT_EQ(s.broken_volume() > 0.0, margin < 1.0) << "F_c = " << margin << " F_hit";
+    if (s.broken_volume() > 0.0) {
+      EXPECT_NEAR(force, f_hit, 0.01 * f_hit);
+    }
+  }
+}
+
+// A grain under a resting load: a coarse sphere set down on it (no impact speed) presses it with
+// its weight, at most twice that while the contact rings down. With F_c = 3 M g, impact_force
+// spares it; max_normal_force with force_scale = s^(-2/5) (15.8 at s = 1e-3) breaks it under the
+// static load alone, the defect of that rescaling (the seed study's grains broke under the column).
+TEST(Breakage, ImpactForceSparesAGrainUnderAStaticLoad) {
+  const Table1 t1;
+  const auto& mats = t1.mats;
+  const int U = t1.U, B = t1.B, W = t1.W;
+  const double rb = 0.006, ru = 0.01, s_young = 1e-3;
+  const double mu_ = mats[U].density * 4.0 / 3.0 * std::numbers::pi * ru * ru * ru;
+  for (auto criterion : {dem::BreakageCriterion::impact_force, dem::BreakageCriterion::max_normal_force}) {
+    dem::Parameters prm;
+    prm.young_scale = s_young;
+    prm.breakage.criterion = criterion;
+    prm.breakage.crushing_strength = 3.0 * mu_ * 9.81 / (4 * rb * rb);
+    prm.breakage.force_scale = std::pow(s_young, -0.4);
+    prm.breakage.stiffness_ratio = 1.0 / s_young;
+    dem::System s(mats, {dem::make_plane("bed", {0, 0, 0}, {0, 0, 1}, W)}, prm);
+    s.add_particle({{0, 0, rb}, rb, B, true});
+    s.add_particle({{0, 0, 2 * rb + ru}, ru, U, false});
+    s.advance(20000, 5e-6);  // 0.1 s: the pair settles onto the bed and rings down
+    const bool impact = criterion == dem::BreakageCriterion::impact_force;
+    EXPECT_EQ(s.broken_volume() > 0.0, !impact) << (impact ? "impact_force" : "max_normal_force x s^(-2/5)");
+    if (impact) {  // and the load is really there: the grain's bed contact carries both weights
+      const double mb = mats[B].density * 4.0 / 3.0 * std::numbers::pi * rb * rb * rb, w = (mb + mu_) * 9.81;
+      const auto& P = s.particles();
+      for (std::size_t i = 0; i < P.size(); ++i)
+        if (P.breakable[i]) {
+          EXPECT_GT(P.fn_max[i], 0.95 * w);  // the weight (the contact still rings a little)
+          EXPECT_LT(P.fn_max[i], 2.0 * w);
+        }
+    }
   }
 }
 
