@@ -137,6 +137,11 @@ DemSetup build_dem(const scene::Scene& s) {
       throw SimulationError(s.file + ": key 'domain.size': the packed particles reach z = " + std::to_string(p.position.z + p.radius) +
                             " m, above the domain height " + std::to_string(H) + " m; make the domain taller");
   out.system = std::make_unique<dem::System>(mats, walls, prm);
+  if (s.particles.wall_friction >= 0.0)  // the bed's, sides' and barrier's friction with the grains
+    for (const int m : {mu, mb}) {
+      const dem::PairProperties pp = out.system->pairs()(m, mw);
+      out.system->pairs().set(m, mw, pp.restitution, s.particles.wall_friction, pp.rolling_friction);
+    }
   for (const auto& p : ps) out.system->add_particle(p);
   const auto lim = out.system->time_step_limits();
   out.dt = s.particles.dt > 0 ? s.particles.dt : 0.8 * lim.dt_max;

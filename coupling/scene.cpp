@@ -161,6 +161,7 @@ Scene parse_scene(const SceneReader& reader) {
     s.particles.dt = pt.number_or("dt", 0.0, non_negative, "s");
     s.particles.expected_impact_speed = pt.number_or("expected_impact_speed", 3.0, positive, "m/s");
     if (s.effects.rolling_friction) s.particles.rolling = pt.choice_or("rolling", "epsd2", {"epsd2", "cdt"});
+    if (pt.has("wall_friction")) s.particles.wall_friction = pt.number("wall_friction", Range{0.0, 2.0, true, true}, "");
     if (s.effects.breakage) {
       s.particles.crushing_strength = pt.number("crushing_strength", positive, "Pa");
       s.particles.weibull_modulus = pt.number_or("weibull_modulus", 0.0, non_negative, "");

@@ -93,6 +93,8 @@ struct ParticleSet {
   double crushing_strength = 0.0;      // Pa, with effects.breakage: F_c = sigma_c d^2
   double weibull_modulus = 0.0;        // 0: every particle has sigma_c
   std::string breakage_criterion = "max_normal_force";  // | impact_force (dem/breakage.hpp)
+  double wall_friction = -1.0;         // grain-wall (bed, sides, barrier) Coulomb friction; < 0: the
+                                       // mean of the materials' values (Table 1 gives none: 0.7)
   double frame_interval = 0.0;         // s between particle frames; 0: 10 per run
 };
 

@@ -5,7 +5,9 @@
 #include <fstream>
 #include <sstream>
 
+#include "coupling/dem_setup.hpp"
 #include "coupling/scene.hpp"
+#include "dem/material.hpp"
 
 TEST(SceneLoad, DemoSceneValues) {
   const auto s = scene::load_scene(std::string(DEBRIS_SOURCE_DIR) + "/data/scenes/demo_inclined_channel.toml");
@@ -52,4 +54,32 @@ TEST(SceneLoad, SlopeImpactScenePackingKeys) {
   const auto g = scene::parse_scene(scene::SceneReader::from_string(t, "ok.toml"));
   EXPECT_DOUBLE_EQ(g.particles.grain_scale, 2.0);
   EXPECT_TRUE(g.particles.packing_cache.empty());
+}
+
+// particles.wall_friction sets the grain-wall Coulomb friction of both grain materials (the bed,
+// the side walls and the barrier share the wall material); grain-grain pairs keep Table 1's 0.7.
+TEST(SceneLoad, WallFrictionSetsTheGrainWallPairsOnly) {
+  const std::string path = std::string(DEBRIS_SOURCE_DIR) + "/data/scenes/granular_collapse.toml";
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string t = text.str();
+  const std::string key = "n_unbreakable = 3000";
+  ASSERT_NE(t.find(key), std::string::npos);
+  t.replace(t.find(key), key.size(), "n_unbreakable = 50\nwall_friction = 0.3");
+  const std::string mats = "data/materials/table1.toml";
+  t.replace(t.find(mats), mats.size(), std::string(DEBRIS_SOURCE_DIR) + "/" + mats);
+  const auto s = scene::parse_scene(scene::SceneReader::from_string(t, "wf.toml"));
+  EXPECT_DOUBLE_EQ(s.particles.wall_friction, 0.3);
+  const auto d = coupling::build_dem(s);
+  const auto m = dem::load_materials(std::string(DEBRIS_SOURCE_DIR) + "/" + mats);
+  const int U = int(dem::material_index(m, "unbreakable")), B = int(dem::material_index(m, "breakable")),
+            W = int(dem::material_index(m, "wall"));
+  EXPECT_DOUBLE_EQ(d.system->pairs()(U, W).friction, 0.3);
+  EXPECT_DOUBLE_EQ(d.system->pairs()(B, W).friction, 0.3);
+  EXPECT_DOUBLE_EQ(d.system->pairs()(U, U).friction, 0.7);
+  EXPECT_DOUBLE_EQ(d.system->pairs()(U, B).friction, 0.7);
+  EXPECT_DOUBLE_EQ(d.system->pairs()(U, W).restitution, 0.7);  // the rest of the pair as it was
+  t.replace(t.find("wall_friction = 0.3"), 19, "wall_friction = 2.5");
+  EXPECT_THROW(scene::parse_scene(scene::SceneReader::from_string(t, "wf.toml")), scene::SceneError);
 }
