@@ -3,4 +3,4 @@
 file(GLOB_RECURSE coupling_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(debris_coupling STATIC ${coupling_sources})
 target_include_directories(debris_coupling PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(debris_coupling PUBLIC debris_lbm debris_dem PRIVATE tomlplusplus::tomlplusplus debris_flags)
+target_link_libraries(debris_coupling PUBLIC debris_lbm debris_dem PRIVATE tomlplusplus::tomlplusplus Eigen3::Eigen debris_flags)

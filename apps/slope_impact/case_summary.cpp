@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "coupling/analysis/impact_analysis.hpp"
+#include "coupling/analysis/power_law_fit.hpp"
 #include "io/output_dir.hpp"
 #include "io/time_series.hpp"
 
@@ -189,6 +190,24 @@ void write_sweep(const std::string& dir, const std::vector<CaseSummary>& cases) 
   }
   io::write_text_atomically(dir + "/sweep_summary.csv", csv);
   io::write_text_atomically(dir + "/sweep_summary.json", json + "]\n");
+  // seed Eq. 6 fitted over the cases, beside Cui et al. (2015): alpha = 5.3 Fr^-1.5
+  std::vector<double> fr, al, frb, alb;
+  for (const auto& c : cases) {
+    fr.push_back(c.froude);
+    al.push_back(c.alpha);
+    frb.push_back(c.froude_bulk);
+    alb.push_back(c.alpha_bulk);
+  }
+  auto fit_json = [](const char* name, const analysis::PowerLawFit& f) {
+    return "  \"" + std::string(name) + "\": {\"points\": " + std::to_string(f.n) + ", \"a\": " + num(f.a) + ", \"a_95\": [" +
+           num(f.a_lo) + ", " + num(f.a_hi) + "], \"b\": " + num(f.b) + ", \"b_95\": [" + num(f.b_lo) + ", " + num(f.b_hi) +
+           "], \"r2_loglog\": " + num(f.r2) + "}";
+  };
+  const std::string fits = "{\n  \"model\": \"alpha = a Fr^b (seed Eq. 6), least squares in log-log, 95% intervals (Student t)\",\n"
+                           "  \"cui_2015\": {\"a\": 5.3, \"b\": -1.5},\n" +
+                           fit_json("surge", analysis::fit_power_law(fr, al)) + ",\n" +
+                           fit_json("bulk", analysis::fit_power_law(frb, alb)) + "\n}\n";
+  io::write_text_atomically(dir + "/sweep_alpha_fit.json", fits);
 }
 
 }  // namespace slope

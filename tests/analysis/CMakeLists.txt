@@ -1,1 +1,1 @@
-debris_add_test(test_analysis SOURCES test_impact_analysis.cpp LIBS debris_coupling)
+debris_add_test(test_analysis SOURCES test_impact_analysis.cpp test_power_law_fit.cpp LIBS debris_coupling)
