@@ -39,7 +39,7 @@ struct Parameters {
   int sort_every = 20;       // spatial sort every n-th neighbour rebuild (0: never reorder slots)
   // Threads used = min(omp_get_max_threads(), n / min_particles_per_thread), at least 1: small
   // systems run serially (fork/join would cost more than the work).
-  int min_particles_per_thread = 500;  // bench_coupled: 2 threads 1.67x faster at 2,750 spheres (was 2000)
+  int min_particles_per_thread = 2000;
   bool check_time_step = true;
   TimeStepPolicy time_step;
   BreakageParams breakage;
