@@ -128,10 +128,40 @@ DemSetup build_dem(const scene::Scene& s) {
     rep << (cp.from_cache ? ", read from " + cp.file : cp.file.empty() ? std::string() : ", settled and saved to " + cp.file)
         << ", packing fraction " << r.fraction_bulk << " (bulk), bed height " << r.bed_height << " m, settled "
         << r.settle_time << " s" << (r.converged ? "" : " (NOT converged)");
-  } else {
+  } else if (s.particles.packing == "lattice") {
     ps = lattice_fill(s, mu, mb, du, db);
     rep << "lattice fill: " << s.particles.n_unbreakable << " unbreakable + " << s.particles.n_breakable << " breakable";
   }
+  // [[particles.sphere]]: placed as given; neither inside the barrier nor overlapping the packing
+  const std::size_t packed = ps.size();
+  for (std::size_t k = 0; k < s.particles.spheres.size(); ++k) {
+    const scene::Sphere& sp = s.particles.spheres[k];
+    const std::string which = s.file + ": key 'particles.sphere' (entry " + std::to_string(k) + ")";
+    int m = -1;
+    for (std::size_t i = 0; i < mats.size(); ++i)
+      if (mats[i].name == sp.material) m = int(i);
+    if (m < 0 || m == mw)
+      throw SimulationError(which + ": material '" + sp.material + "' is not a grain material of " + s.particles.materials_file +
+                            " (accepted: unbreakable, breakable, or another material there but the wall's)");
+    if (s.channel.enabled && sp.position[0] + sp.radius > s.channel.barrier_x)
+      throw SimulationError(which + ": the sphere reaches x = " + std::to_string(sp.position[0] + sp.radius) +
+                            " m, beyond the barrier at x = " + std::to_string(s.channel.barrier_x) + " m");
+    dem::ParticleInit p;
+    p.position = {sp.position[0], sp.position[1], sp.position[2]};
+    p.radius = sp.radius;
+    p.material = m;
+    p.breakable = sp.breakable;
+    p.velocity = {sp.velocity[0], sp.velocity[1], sp.velocity[2]};
+    p.angular_velocity = {sp.angular_velocity[0], sp.angular_velocity[1], sp.angular_velocity[2]};
+    for (std::size_t j = 0; j < packed; ++j) {
+      const double rs = ps[j].radius + p.radius;
+      if (norm2(ps[j].position - p.position) < rs * rs)
+        throw SimulationError(which + ": the sphere overlaps a particle of the packing at (" + std::to_string(ps[j].position.x) +
+                              ", " + std::to_string(ps[j].position.y) + ", " + std::to_string(ps[j].position.z) + ") m");
+    }
+    ps.push_back(p);
+  }
+  if (!s.particles.spheres.empty()) rep << (packed ? " + " : "") << s.particles.spheres.size() << " placed sphere(s)";
   for (const auto& p : ps)
     if (p.position.z + p.radius > H)
       throw SimulationError(s.file + ": key 'domain.size': the packed particles reach z = " + std::to_string(p.position.z + p.radius) +

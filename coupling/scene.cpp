@@ -32,6 +32,40 @@ std::array<int, 3> Scene::cells() const {
   return n;
 }
 
+// [[particles.sphere]]: position (inside the domain by its radius), radius, material (a name of
+// the materials file; checked when the DEM is built), velocity and angular velocity (default 0),
+// breakable (default: material = "breakable"); no two spheres may overlap.
+static std::vector<Sphere> read_spheres(const Table& pt, const Domain& dom) {
+  std::vector<Sphere> out;
+  const auto tables = pt.array_of_tables("sphere");
+  for (std::size_t k = 0; k < tables.size(); ++k) {
+    const Table& t = tables[k];
+    Sphere sp;
+    sp.position = t.vec3("position", {}, "m");
+    sp.radius = t.number("radius", positive, "m");
+    sp.material = t.string("material");
+    sp.velocity = t.vec3_or("velocity", {0, 0, 0}, {}, "m/s");
+    sp.angular_velocity = t.vec3_or("angular_velocity", {0, 0, 0}, {}, "rad/s");
+    sp.breakable = t.boolean_or("breakable", sp.material == "breakable");
+    for (int a = 0; a < 3; ++a)
+      if (sp.position[a] - sp.radius < 0.0 || sp.position[a] + sp.radius > dom.size[a])
+        t.fail("position", "sphere " + std::to_string(k) + " (centre " + std::to_string(sp.position[a]) + " m, radius " +
+                               std::to_string(sp.radius) + " m along axis " + "xyz"[a] + ") reaches outside the domain [0, " +
+                               std::to_string(dom.size[a]) + "] m");
+    for (std::size_t j = 0; j < out.size(); ++j) {
+      double d2 = 0;
+      for (int a = 0; a < 3; ++a) d2 += (sp.position[a] - out[j].position[a]) * (sp.position[a] - out[j].position[a]);
+      const double rs = sp.radius + out[j].radius;
+      if (d2 < rs * rs)
+        t.fail("position", "sphere " + std::to_string(k) + " overlaps sphere " + std::to_string(j) + " (centres " +
+                               std::to_string(std::sqrt(d2)) + " m apart, radii sum " + std::to_string(rs) + " m)");
+    }
+    t.finish();
+    out.push_back(sp);
+  }
+  return out;
+}
+
 Scene parse_scene(const SceneReader& reader) {
   Scene s;
   s.file = reader.file();
@@ -144,18 +178,21 @@ Scene parse_scene(const SceneReader& reader) {
     const Table pt = root.table("particles");
     const std::string mat = pt.string_or("materials", "data/materials/table1.toml");
     s.particles.materials_file = resolve_path(mat, s.file);
-    s.particles.packing = pt.choice_or("packing", "lattice", {"lattice", "table2"});
+    s.particles.packing = pt.choice_or("packing", "lattice", {"lattice", "table2", "none"});
     if (s.particles.packing == "table2") {
       s.particles.table2_case = int(pt.integer("case", 1, 8));
       s.particles.grain_scale = pt.number_or("grain_scale", 1.0, {1.0, 4.0}, "");
       const std::string cache = pt.string_or("packing_cache", "data/packings");
       s.particles.packing_cache = cache.empty() ? cache : resolve_path(cache, s.file);
-    } else {
+    } else if (s.particles.packing == "lattice") {
       s.particles.n_unbreakable = pt.integer_or("n_unbreakable", 0, 0, 1L << 40);
       s.particles.n_breakable = pt.integer_or("n_breakable", 0, 0, 1L << 40);
       if (s.particles.n_unbreakable + s.particles.n_breakable == 0)
         pt.fail("n_unbreakable", "with packing = \"lattice\" give n_unbreakable and/or n_breakable (> 0 in total)");
     }
+    s.particles.spheres = read_spheres(pt, s.domain);
+    if (s.particles.packing == "none" && s.particles.spheres.empty())
+      pt.fail("packing", "\"none\" places no particle: give [[particles.sphere]] entries, or packing = \"lattice\" / \"table2\"");
     s.particles.seed = std::uint64_t(pt.integer_or("seed", 1, 0, 1L << 62));
     s.particles.young_scale = pt.number_or("young_scale", 1.0, {1e-8, 1.0}, "");
     s.particles.dt = pt.number_or("dt", 0.0, non_negative, "s");

@@ -78,9 +78,19 @@ struct Channel {
   double barrier_x = 2.0;                               // m from the back wall
 };
 
+// One sphere placed by the scene ([[particles.sphere]]), SI, channel frame.
+struct Sphere {
+  std::array<double, 3> position{}, velocity{}, angular_velocity{};  // m, m/s, rad/s
+  double radius = 0;                                                // m
+  std::string material;                                             // a name of the materials file
+  bool breakable = false;
+};
+
 struct ParticleSet {
   std::string materials_file;          // resolved path (data/materials/table1.toml by default)
   std::string packing = "lattice";     // table2 (exact Table 2 counts, settled) | lattice (jittered, no settling)
+                                       // | none (only the [[particles.sphere]] entries)
+  std::vector<Sphere> spheres;         // [[particles.sphere]], added to the packing
   int table2_case = 1;                 // 1..8 with packing = table2
   double grain_scale = 1.0;            // packing = table2: diameters x k, counts / k^3 (coarse graining; v_fines kept)
   std::string packing_cache;           // resolved directory of cached settled packings ("" = off)

@@ -28,15 +28,16 @@ double largest_diameter(const Scene& s) {
 }
 
 double particle_count(const Scene& s) {
+  const double placed = double(s.particles.spheres.size());
   if (s.particles.packing == "table2") {
     try {
       const auto& c = dem::table2_case(s.particles.table2_case);
-      return double(c.n_breakable) + double(c.n_unbreakable);
+      return double(c.n_breakable) + double(c.n_unbreakable) + placed;
     } catch (...) {
-      return 0.0;
+      return placed;
     }
   }
-  return double(s.particles.n_unbreakable) + double(s.particles.n_breakable);
+  return double(s.particles.n_unbreakable) + double(s.particles.n_breakable) + placed;
 }
 
 }  // namespace
