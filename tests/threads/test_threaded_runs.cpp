@@ -123,7 +123,9 @@ TEST(ThreadedRuns, CoupledMiniatureKeepsItsInvariantsOnOneAndTwoThreads) {
   Invariants w[2];
   for (int n = 1; n <= 2; ++n) {
     Threads t(n);
-    const fs::path out = dir / ("t" + std::to_string(n)), log = dir / ("t" + std::to_string(n) + ".log");
+    std::string tag = "t";  // (not "t" + to_string(n): GCC 12's -Wrestrict false positive, bug 105329)
+    tag += std::to_string(n);
+    const fs::path out = dir / tag, log = dir / (tag + ".log");
     ASSERT_EQ(slope_impact("--scene " + (dir / "scene.toml").string() + " --out " + out.string() + " --no-plots --no-frames", log), 0)
         << slurp(log);
     w[n - 1] = invariants_of(out / "series.h5");
