@@ -1,7 +1,11 @@
 #include "coupling/scene.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <functional>
+#include <set>
 #include <sstream>
 
 namespace scene {
@@ -32,37 +36,133 @@ std::array<int, 3> Scene::cells() const {
   return n;
 }
 
-// [[particles.sphere]]: position (inside the domain by its radius), radius, material (a name of
-// the materials file; checked when the DEM is built), velocity and angular velocity (default 0),
-// breakable (default: material = "breakable"); no two spheres may overlap.
-static std::vector<Sphere> read_spheres(const Table& pt, const Domain& dom) {
-  std::vector<Sphere> out;
+// Placed spheres: [[particles.sphere]] entries (position, radius, material, velocity and angular
+// velocity default 0, breakable default material = "breakable") and the rows of
+// particles.spheres_file, a CSV with a header naming its columns: x, y, z, r, material required
+// (SI), vx, vy, vz, wx, wy, wz, breakable (0/1) optional. Each sphere must lie inside the domain by
+// its radius and overlap no other; the material is checked when the DEM is built.
+struct Placed {
+  Sphere s;
+  std::string where;  // "sphere 3" or "FILE line 7"
+};
+
+static void check_inside(const Sphere& sp, const Domain& dom, const std::function<void(const std::string&)>& fail,
+                         const std::string& where) {
+  for (int a = 0; a < 3; ++a)
+    if (sp.position[a] - sp.radius < 0.0 || sp.position[a] + sp.radius > dom.size[a])
+      fail(where + " (centre " + std::to_string(sp.position[a]) + " m, radius " + std::to_string(sp.radius) + " m along axis " +
+           "xyz"[a] + ") reaches outside the domain [0, " + std::to_string(dom.size[a]) + "] m");
+}
+
+static std::vector<Placed> read_spheres_file(const Table& pt, const std::string& path, const Domain& dom) {
+  std::ifstream in(path);
+  if (!in) pt.fail("spheres_file", "cannot open '" + path + "'");
+  std::vector<Placed> out;
+  std::string line;
+  std::vector<std::string> head;
+  auto split = [](const std::string& l) {
+    std::vector<std::string> f;
+    std::stringstream ss(l);
+    for (std::string c; std::getline(ss, c, ',');) {
+      const auto b = c.find_first_not_of(" \t\r"), e = c.find_last_not_of(" \t\r");
+      f.push_back(b == std::string::npos ? "" : c.substr(b, e - b + 1));
+    }
+    return f;
+  };
+  for (long n = 1; std::getline(in, line); ++n) {
+    if (line.find_first_not_of(" \t\r") == std::string::npos || line[line.find_first_not_of(" \t")] == '#') continue;
+    const auto f = split(line);
+    const std::string at = path + " line " + std::to_string(n);
+    if (head.empty()) {
+      head = f;
+      for (const char* need : {"x", "y", "z", "r", "material"})
+        if (std::find(head.begin(), head.end(), need) == head.end())
+          pt.fail("spheres_file", at + ": the header has no column '" + need + "' (required: x, y, z, r, material; optional: vx, vy, vz, wx, wy, wz, breakable)");
+      for (const auto& h : head)
+        if (!std::set<std::string>{"x", "y", "z", "r", "material", "vx", "vy", "vz", "wx", "wy", "wz", "breakable"}.count(h))
+          pt.fail("spheres_file", at + ": unknown column '" + h + "' (accepted: x, y, z, r, material, vx, vy, vz, wx, wy, wz, breakable)");
+      continue;
+    }
+    if (f.size() != head.size())
+      pt.fail("spheres_file", at + ": " + std::to_string(f.size()) + " values for " + std::to_string(head.size()) + " columns");
+    Placed p;
+    p.where = at;
+    bool breakable_given = false;
+    for (std::size_t c = 0; c < head.size(); ++c) {
+      if (head[c] == "material") { p.s.material = f[c]; continue; }
+      char* end = nullptr;
+      const double v = std::strtod(f[c].c_str(), &end);
+      if (f[c].empty() || *end != '\0' || !std::isfinite(v))
+        pt.fail("spheres_file", at + ", column '" + head[c] + "': value '" + f[c] + "' is not a finite number");
+      const std::string& h = head[c];
+      if (h == "x") p.s.position[0] = v;
+      else if (h == "y") p.s.position[1] = v;
+      else if (h == "z") p.s.position[2] = v;
+      else if (h == "r") p.s.radius = v;
+      else if (h == "vx") p.s.velocity[0] = v;
+      else if (h == "vy") p.s.velocity[1] = v;
+      else if (h == "vz") p.s.velocity[2] = v;
+      else if (h == "wx") p.s.angular_velocity[0] = v;
+      else if (h == "wy") p.s.angular_velocity[1] = v;
+      else if (h == "wz") p.s.angular_velocity[2] = v;
+      else if (h == "breakable") {
+        if (v != 0.0 && v != 1.0) pt.fail("spheres_file", at + ", column 'breakable': value '" + f[c] + "' (accepted: 0, 1)");
+        p.s.breakable = v == 1.0;
+        breakable_given = true;
+      }
+    }
+    if (!(p.s.radius > 0.0)) pt.fail("spheres_file", at + ", column 'r': radius " + std::to_string(p.s.radius) + " m (accepted: > 0)");
+    if (p.s.material.empty()) pt.fail("spheres_file", at + ", column 'material': empty");
+    if (!breakable_given) p.s.breakable = p.s.material == "breakable";
+    check_inside(p.s, dom, [&](const std::string& m) { pt.fail("spheres_file", m); }, at);
+    out.push_back(p);
+  }
+  if (head.empty()) pt.fail("spheres_file", path + ": no header line (x, y, z, r, material, ...)");
+  return out;
+}
+
+static std::vector<Sphere> read_spheres(const Table& pt, const Domain& dom, const std::string& scene_file) {
+  std::vector<Placed> all;
   const auto tables = pt.array_of_tables("sphere");
   for (std::size_t k = 0; k < tables.size(); ++k) {
     const Table& t = tables[k];
-    Sphere sp;
-    sp.position = t.vec3("position", {}, "m");
-    sp.radius = t.number("radius", positive, "m");
-    sp.material = t.string("material");
-    sp.velocity = t.vec3_or("velocity", {0, 0, 0}, {}, "m/s");
-    sp.angular_velocity = t.vec3_or("angular_velocity", {0, 0, 0}, {}, "rad/s");
-    sp.breakable = t.boolean_or("breakable", sp.material == "breakable");
-    for (int a = 0; a < 3; ++a)
-      if (sp.position[a] - sp.radius < 0.0 || sp.position[a] + sp.radius > dom.size[a])
-        t.fail("position", "sphere " + std::to_string(k) + " (centre " + std::to_string(sp.position[a]) + " m, radius " +
-                               std::to_string(sp.radius) + " m along axis " + "xyz"[a] + ") reaches outside the domain [0, " +
-                               std::to_string(dom.size[a]) + "] m");
-    for (std::size_t j = 0; j < out.size(); ++j) {
-      double d2 = 0;
-      for (int a = 0; a < 3; ++a) d2 += (sp.position[a] - out[j].position[a]) * (sp.position[a] - out[j].position[a]);
-      const double rs = sp.radius + out[j].radius;
-      if (d2 < rs * rs)
-        t.fail("position", "sphere " + std::to_string(k) + " overlaps sphere " + std::to_string(j) + " (centres " +
-                               std::to_string(std::sqrt(d2)) + " m apart, radii sum " + std::to_string(rs) + " m)");
-    }
+    Placed p;
+    p.where = "sphere " + std::to_string(k);
+    p.s.position = t.vec3("position", {}, "m");
+    p.s.radius = t.number("radius", positive, "m");
+    p.s.material = t.string("material");
+    p.s.velocity = t.vec3_or("velocity", {0, 0, 0}, {}, "m/s");
+    p.s.angular_velocity = t.vec3_or("angular_velocity", {0, 0, 0}, {}, "rad/s");
+    p.s.breakable = t.boolean_or("breakable", p.s.material == "breakable");
+    check_inside(p.s, dom, [&](const std::string& m) { t.fail("position", m); }, p.where);
     t.finish();
-    out.push_back(sp);
+    all.push_back(p);
   }
+  if (pt.has("spheres_file")) {
+    const auto from_file = read_spheres_file(pt, resolve_path(pt.string("spheres_file"), scene_file), dom);
+    all.insert(all.end(), from_file.begin(), from_file.end());
+  }
+  // no two overlap: sweep along x (sorted), comparing each with those within r_i + r_max
+  std::vector<std::size_t> order(all.size());
+  double rmax = 0.0;
+  for (std::size_t k = 0; k < all.size(); ++k) { order[k] = k; rmax = std::max(rmax, all[k].s.radius); }
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return all[a].s.position[0] < all[b].s.position[0]; });
+  for (std::size_t u = 0; u < order.size(); ++u)
+    for (std::size_t w = u + 1; w < order.size(); ++w) {
+      const Sphere &a = all[order[u]].s, &b = all[order[w]].s;
+      if (b.position[0] - a.position[0] >= a.radius + rmax) break;
+      double d2 = 0;
+      for (int c = 0; c < 3; ++c) d2 += (a.position[c] - b.position[c]) * (a.position[c] - b.position[c]);
+      const double rs = a.radius + b.radius;
+      if (d2 < rs * rs) {
+        const std::size_t i = std::max(order[u], order[w]), j = std::min(order[u], order[w]);  // later names the earlier
+        pt.fail(all[i].where.rfind("sphere ", 0) == 0 ? "sphere" : "spheres_file",
+                all[i].where + " overlaps " + all[j].where + " (centres " + std::to_string(std::sqrt(d2)) + " m apart, radii sum " +
+                    std::to_string(rs) + " m)");
+      }
+    }
+  std::vector<Sphere> out;
+  for (const auto& p : all) out.push_back(p.s);
   return out;
 }
 
@@ -190,7 +290,7 @@ Scene parse_scene(const SceneReader& reader) {
       if (s.particles.n_unbreakable + s.particles.n_breakable == 0)
         pt.fail("n_unbreakable", "with packing = \"lattice\" give n_unbreakable and/or n_breakable (> 0 in total)");
     }
-    s.particles.spheres = read_spheres(pt, s.domain);
+    s.particles.spheres = read_spheres(pt, s.domain, s.file);
     if (s.particles.packing == "none" && s.particles.spheres.empty())
       pt.fail("packing", "\"none\" places no particle: give [[particles.sphere]] entries, or packing = \"lattice\" / \"table2\"");
     s.particles.seed = std::uint64_t(pt.integer_or("seed", 1, 0, 1L << 62));

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
 #include <string>
 
 #include "coupling/scene.hpp"
@@ -103,6 +104,49 @@ TEST(PlacedSpheres, BadPlacementsAreRefusedNamingTheEntry) {
       EXPECT_NE(m.find("placed.toml"), std::string::npos) << m;
       EXPECT_NE(m.find(c.says), std::string::npos) << "'" << c.says << "' not in: " << m;
       EXPECT_NE(m.find("particles"), std::string::npos) << m;
+    }
+  }
+}
+
+// particles.spheres_file: a CSV of spheres (header-named columns), beside [[particles.sphere]]
+// entries; every bad row is refused naming the file, the line and the column.
+TEST(PlacedSpheres, FromACsvFileWithEveryRowChecked) {
+  const std::string path = ::testing::TempDir() + "/placed_spheres.csv";
+  auto write = [&](const std::string& text) { std::ofstream(path) << text; };
+  const std::string entry = "[[particles.sphere]]\nposition = [0.1, 0.1, 0.1]\nradius = 0.01\nmaterial = \"unbreakable\"\n";
+  const std::string key = "packing = \"none\"\nspheres_file = \"" + path + "\"\n";
+  write("# x, y, z in m\nx, y, z, r, material, vz, breakable\n0.5, 0.1, 0.2, 0.01, unbreakable, -1.0, 0\n"
+        "0.6, 0.1, 0.2, 0.006, breakable, 0, 1\n0.7, 0.1, 0.2, 0.006, breakable, 0, 0\n");
+  const auto s = parse(key + entry);
+  ASSERT_EQ(s.particles.spheres.size(), 4u);
+  EXPECT_DOUBLE_EQ(s.particles.spheres[1].position[0], 0.5);
+  EXPECT_DOUBLE_EQ(s.particles.spheres[1].velocity[2], -1.0);
+  EXPECT_TRUE(s.particles.spheres[2].breakable);
+  EXPECT_FALSE(s.particles.spheres[3].breakable);  // the column overrides the material's default
+  coupling::Simulation sim(s);
+  EXPECT_EQ(sim.dem_system()->particles().size(), 4u);
+  struct Case {
+    std::string csv, says;
+  };
+  const Case bad[] = {
+      {"x, y, z, material\n0.5, 0.1, 0.2, unbreakable\n", "line 1: the header has no column 'r'"},
+      {"x, y, z, r, material, colour\n", "unknown column 'colour'"},
+      {"x, y, z, r, material\n0.5, 0.1, 0.2, 0.01, unbreakable\n0.6, 0.1, abc, 0.01, unbreakable\n", "line 3, column 'z': value 'abc'"},
+      {"x, y, z, r, material\n0.5, 0.1, 0.2, 0.01\n", "line 2: 4 values for 5 columns"},
+      {"x, y, z, r, material\n0.5, 0.1, 0.2, -0.01, unbreakable\n", "line 2, column 'r'"},
+      {"x, y, z, r, material\n0.5, 0.1, 0.395, 0.01, unbreakable\n", "line 2 (centre"},
+      {"x, y, z, r, material\n0.105, 0.1, 0.1, 0.01, unbreakable\n", "line 2 overlaps sphere 0"},
+      {"", "no header line"},
+  };
+  for (const auto& c : bad) {
+    write(c.csv);
+    try {
+      parse(key + entry);
+      ADD_FAILURE() << "accepted:\n" << c.csv;
+    } catch (const scene::SceneError& e) {
+      const std::string m = e.what();
+      EXPECT_NE(m.find("particles.spheres_file"), std::string::npos) << m;
+      EXPECT_NE(m.find(c.says), std::string::npos) << "'" << c.says << "' not in: " << m;
     }
   }
 }
