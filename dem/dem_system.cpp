@@ -230,7 +230,7 @@ void System::compute_forces_impl(double dt) {
   const Vec3 g = prm_.gravity;
   const Wall* walls = walls_.data();
   const double eta_r2 = 2.0 * prm_.rolling_damping;
-  const double y_real = prm_.breakage.stiffness_ratio;  // Impact: real / simulated modulus
+  const double stiffness_ratio = prm_.breakage.stiffness_ratio;  // Impact: real / simulated modulus
   const std::uint8_t* __restrict brk = p_.breakable.data();
 
 #pragma omp parallel num_threads(nthreads)
@@ -279,7 +279,7 @@ void System::compute_forces_impl(double dt) {
         double fb = c.fn;  // breaking force (dem/breakage.hpp)
         if constexpr (Impact) {  // the first step(s) of an impact: the overlap is within two steps of approach
           if (vn < 0.0 && (brk[i] | brk[j]) && dn < -2.0 * vn * dt)
-            fb = std::max(fb, hertz_peak_force(meff, reff, y_real * pp.y_eff, -vn));
+            fb = std::max(fb, hertz_peak_force(meff, reff, stiffness_ratio * pp.y_eff, -vn));
         }
         const double cri = ri - 0.5 * dn, crj = rj - 0.5 * dn;
         const Vec3 wr = cri * wi + crj * wj;
@@ -327,7 +327,7 @@ void System::compute_forces_impl(double dt) {
         const NormalContact c = hertz_normal(pp.y_eff, pp.g_eff, pp.gn_coef, pp.gt_coef, ri, mi, dn, vn);
         double fb = c.fn;
         if constexpr (Impact) {
-          if (vn < 0.0 && brk[i] && dn < -2.0 * vn * dt) fb = std::max(fb, hertz_peak_force(mi, ri, y_real * pp.y_eff, -vn));
+          if (vn < 0.0 && brk[i] && dn < -2.0 * vn * dt) fb = std::max(fb, hertz_peak_force(mi, ri, stiffness_ratio * pp.y_eff, -vn));
         }
         const double cri = ri - 0.5 * dn;
         const Vec3 vtr = vi - vn * nrm - cross(cri * wi, nrm);
