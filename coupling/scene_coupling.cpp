@@ -21,6 +21,9 @@ CouplingSI read_coupling(const std::optional<Table>& coupling, const std::option
     s.fines_density = fines->number_or("density", 0.0, {.min = 0.0, .min_inclusive = false}, "kg/m^3");
     if (fines_mode == "seed") s.seed_block = int(fines->integer_or("seed_block", 4, 1, 64));
     else if (fines->has("seed_block")) fines->fail("seed_block", "is a key of fines = \"seed\" only (here \"" + fines_mode + "\")");
+    if (fines_mode == "transport") s.transport_interval = int(fines->integer_or("transport_interval", 1, 1, 16));
+    else if (fines->has("transport_interval"))
+      fines->fail("transport_interval", "is a key of fines = \"transport\" only (here \"" + fines_mode + "\")");
     s.fines_rheology = fines->choice_or("rheology", "viscosity", {"viscosity", "viscosity_and_yield"});
     if (s.fines_rheology == "viscosity_and_yield") {
       s.yield_correlation = fines->string_or("yield_correlation", s.yield_correlation);
@@ -46,6 +49,7 @@ coupling::CouplingParams coupling_params(const CouplingSI& s, double rho_fluid, 
   p.fines.rho_ff = rho_fluid;
   p.fines.rho_s = s.fines_density > 0.0 ? s.fines_density : rho_breakable;
   p.fines.seed_block = s.seed_block;
+  p.fines.transport_interval = s.transport_interval;
   p.fines.rheology = s.fines_rheology == "viscosity_and_yield" ? coupling::fines::FinesRheology::viscosity_and_yield
                                                                 : coupling::fines::FinesRheology::viscosity;
   p.fines.yield_alpha1 = s.yield_alpha1;

@@ -13,6 +13,9 @@
 //                              (rho_s of Eq. 2)
 //                seed_block    integer in [1, 64], default 4 (seed only): side, in lattice cells, of
 //                              the coarse blocks whose fluid cells "contain particles" (docs/fines.md)
+//                transport_interval  integer in [1, 16], default 1 (transport only): fluid steps per
+//                              transport step, each moving k steps' flux (1: the exact path;
+//                              docs/fines.md measures the error of k > 1)
 //                rheology      "viscosity" (default: Eq. 3 multiplies the whole apparent viscosity) |
 //                              "viscosity_and_yield" (Eq. 3 on the consistency, and a yield stress of
 //                              the fines fraction from a published correlation, issue 21)
@@ -39,6 +42,7 @@ struct CouplingSI {
   std::string fines = "off";
   double fines_density = 0.0;  // kg/m^3, 0 = the breakable material's
   int seed_block = 4;
+  int transport_interval = 1;
   std::string fines_rheology = "viscosity";  // viscosity | viscosity_and_yield
   std::string yield_correlation = "data/materials/obrien_julien_1988.toml";  // as written in the scene
   std::string yield_sample = "aspen_pit_1";

@@ -3,7 +3,7 @@
 //   slope_impact --sweep --out DIR       all eight (or --cases 2,6), DIR/case_N/ each + the sweep
 //   slope_impact --scene FILE --out DIR  any channel scene (e.g. dry granular, pure water)
 // Options change the scene's resolution and effects: --dx, --end, --young-scale, --grain-scale, --fines,
-// --fines-rheology.
+// --fines-rheology, --fines-interval, --lattice-velocity.
 // Bad input exits 2 and writes nothing; a tripped watchdog exits 3; an output error exits 4.
 #include <CLI/CLI.hpp>
 
@@ -23,7 +23,8 @@
 namespace {
 
 struct Overrides {
-  double dx = 0, end = 0, young_scale = 0, grain_scale = 0;
+  double dx = 0, end = 0, young_scale = 0, grain_scale = 0, lattice_velocity = 0;
+  int fines_interval = 0;
   std::string fines, fines_rheology;
 };
 
@@ -70,6 +71,14 @@ scene::Scene case_scene(scene::Scene s, int case_id, const Overrides& o) {
       if (!(s.coupling.viscosity_cap > 0.0)) s.coupling.viscosity_cap = 100.0 * s.fluid.viscosity;
     }
   }
+  if (o.fines_interval > 0) {
+    if (s.effects.fines != "transport") throw scene::SceneError("--fines-interval: the scene's fines are not \"transport\"");
+    s.coupling.transport_interval = o.fines_interval;
+  }
+  if (o.lattice_velocity > 0) {
+    if (!s.effects.fluid) throw scene::SceneError("--lattice-velocity: the scene has no fluid");
+    s.time.lattice_velocity = o.lattice_velocity;
+  }
   return s;
 }
 
@@ -105,6 +114,12 @@ int main(int argc, char** argv) {
   app.add_option("--fines-rheology", ov.fines_rheology,
                  "what the fines change: viscosity (Eq. 3 only) or viscosity_and_yield (Eq. 3 and a yield stress, docs/fines.md)")
       ->check(CLI::IsMember({"viscosity", "viscosity_and_yield"}));
+  app.add_option("--fines-interval", ov.fines_interval,
+                 "fluid steps per fines transport step (1: every step, the exact path; docs/fines.md)")
+      ->check(CLI::Range(1, 16));
+  app.add_option("--lattice-velocity", ov.lattice_velocity,
+                 "lattice velocity at time.max_velocity, which sets dt (overrides the scene)")
+      ->check(CLI::Range(0.01, 0.3));
   app.add_option("--smoothing", smoothing, "width of the centred moving average of the forces [s]")->check(CLI::Range(0.0, 10.0));
   app.add_flag("--no-frames", no_frames, "skip particle and OpenVDB frames");
   app.add_flag("--no-plots", no_plots, "skip the PNG plots");

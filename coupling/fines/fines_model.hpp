@@ -25,6 +25,10 @@
 //              of the cell's mass m), V_fluid,k = (1 - E_k) phi_k dx^3 with phi the fluid share (1
 //              liquid, fill interface), and a cell that empties hands its fines to its fluid
 //              neighbours: fines go where the liquid goes.
+//              `transport_interval` k > 1 (an approximation, docs/fines.md): the transport runs
+//              every k-th fluid step with k times that step's flux (multirate splitting: the
+//              scalar takes one upwind step of k dt on the fluid's instantaneous flux; CFL k u_lb).
+//              k = 1 is the exact path.
 // Fines volume is conserved to round-off in every mode: fines() + the volume of unbroken
 // breakable particles is constant (tests/psm).
 #include <algorithm>
@@ -38,6 +42,7 @@
 
 #include "dem/vec3.hpp"
 #include "lbm/geometry.hpp"
+#include "lbm/ordered_collect.hpp"
 #include "lbm/psm/solid_coverage.hpp"
 #include "lbm/units.hpp"
 
@@ -68,6 +73,7 @@ struct FinesParams {
   double yield_beta1 = 0.0;
   double yield_v_max = 1.0;    // the law's fraction is held at this value beyond it (its measured range)
   double viscosity_cap = 0.0;  // Pa s: cap of the apparent viscosity when a Newtonian base gains a yield stress
+  int transport_interval = 1;  // transport: fluid steps per transport step (1: every step, exact)
 };
 
 // The yield stress [Pa] of a cell with fines fraction v and Eq. 3 multiplier M (FinesRheology).
@@ -145,7 +151,10 @@ class FinesModel {
   std::vector<std::ptrdiff_t> link_nb_;  // transport scratch: per work-list cell and link, the neighbour (-1: none)
   std::vector<double> link_phi_;       // transport scratch: ... and the link's mass flux
   std::vector<std::size_t> seeded_, seeded_now_;   // seed: cells of the last / current region
-  std::vector<std::size_t> covered_prev_;           // cells of the last coverage (efrac_ reset)
+  std::vector<std::pair<std::size_t, std::uint32_t>> covered_prev_;  // spans of the last coverage (efrac_ reset)
+  lbm::OrderedCollect<std::size_t> collect_;        // transport: ordered parallel filters (scratch)
+  std::vector<std::size_t> stranded_;               // transport: cells that emptied, holding fines
+  int phase_ = 0;                                   // transport: fluid steps since the last transport
   std::vector<std::uint8_t> block_on_;
   std::size_t nbx_ = 0, nby_ = 0, nbz_ = 0;
   std::vector<std::pair<double, dem::Vec3>> pending_events_;

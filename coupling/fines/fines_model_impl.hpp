@@ -1,6 +1,8 @@
 #pragma once
 // Template members of coupling::fines::FinesModel (included by fines_model.hpp).
 #include <algorithm>
+#include <atomic>
+#include <cmath>
 #include <functional>
 #include <stdexcept>
 
@@ -63,14 +65,27 @@ void FinesModel::update(const lbm::psm::SolidCoverageOf<S>& cov, Fluid& fluid) {
   if (p_.mode == Mode::off) return;
   if (!fluid.has_rheology_fields())
     throw std::invalid_argument("fines: the fluid needs its per-cell density and viscosity fields (rheology.per_cell_fields)");
+  if (p_.mode == Mode::transport) {
+    // transport_interval k: the transport (and what it reads: E, the deposits) every k-th step
+    if (++phase_ < p_.transport_interval) return;
+    phase_ = 0;
+  }
   // E of this step's coverage, per cell (the cells of the previous coverage are reset first)
-  for (std::size_t c : covered_prev_) efrac_[c] = 0.0;
-  covered_prev_.clear();
-  for (const auto& sp : cov.covered)
-    for (std::uint32_t k = 0; k < sp.length; ++k) {
-      efrac_[sp.start + k] = double(cov.E[sp.slot + k]);
-      covered_prev_.push_back(sp.start + k);
+  {
+    const bool par = cov.covered.size() > 64 && cov.E.size() > p_.parallel_cells;
+    const std::size_t np = covered_prev_.size();
+#pragma omp parallel for schedule(static) if (par)
+    for (std::size_t s = 0; s < np; ++s)
+      for (std::uint32_t k = 0; k < covered_prev_[s].second; ++k) efrac_[covered_prev_[s].first + k] = 0.0;
+    covered_prev_.resize(cov.covered.size());
+    const std::size_t nc = cov.covered.size();
+#pragma omp parallel for schedule(static) if (par)
+    for (std::size_t s = 0; s < nc; ++s) {
+      const auto& sp = cov.covered[s];
+      covered_prev_[s] = {sp.start, sp.length};
+      for (std::uint32_t k = 0; k < sp.length; ++k) efrac_[sp.start + k] = double(cov.E[sp.slot + k]);
     }
+  }
   if (p_.mode == Mode::transport) {
     deposit_pending([&fluid](std::size_t c) { return hooks::holds_fluid(fluid, c); });
     if constexpr (requires { fluid.populations(); }) transport(fluid);
@@ -140,7 +155,9 @@ void FinesModel::transport(Fluid& fluid) {
   // mass exchange): phi_i = w (f_i(x) - f_ibar(x + c_i)), antisymmetric over the link, bit for bit
   // (a - b = -(b - a); the shifted populations f - w have the same difference, w_i = w_ibar)
   const auto& P = fluid.populations();
-  auto diff = [&P](std::size_t cell, int i, std::size_t n) { return double(P[i][cell]) - double(P[opp[i]][n]); };
+  // (times the transport interval k: the flux of k fluid steps; k = 1 multiplies by one, exactly)
+  const double kf = double(p_.transport_interval);
+  auto diff = [&P, kf](std::size_t cell, int i, std::size_t n) { return kf * (double(P[i][cell]) - double(P[opp[i]][n])); };
   auto flux = [&](std::size_t cell, int i, std::size_t n) {
     const double w = hooks::link_weight(fluid, cell, n);
     return w == 0.0 ? 0.0 : w * diff(cell, i, n);
@@ -152,14 +169,18 @@ void FinesModel::transport(Fluid& fluid) {
   // rest of the domain costs nothing.
   // A bulk cell (bulk_: its 18 neighbours are interior fluid cells, static) skips the wall and
   // periodic lookups; with full links too (a liquid cell) also the link weights.
-  touched_.clear();
+  const bool par = holders_.size() > p_.parallel_cells;
   std::size_t lo = mark_.size(), hi = 0;
   const std::uint8_t* bulk = bulk_.data();
   std::uint8_t* mark = mark_.data();
-  for (const std::size_t cell : holders_) {
-    mark[cell] = 1;
+  auto set_mark = [mark](std::size_t n) { std::atomic_ref<std::uint8_t>(mark[n]).store(1, std::memory_order_relaxed); };
+  const std::size_t nh = holders_.size();
+#pragma omp parallel for schedule(static) reduction(min : lo) reduction(max : hi) if (par)
+  for (std::size_t h = 0; h < nh; ++h) {
+    const std::size_t cell = holders_[h];
+    set_mark(cell);
     if (bulk[cell]) {
-      for (int i = 1; i < Q; ++i) mark[cell + off[i]] = 1;
+      for (int i = 1; i < Q; ++i) set_mark(cell + off[i]);
       lo = std::min(lo, cell - off_min_);
       hi = std::max(hi, cell + off_max_);
       continue;
@@ -169,13 +190,15 @@ void FinesModel::transport(Fluid& fluid) {
     for (int i = 1; i < Q; ++i) {
       const std::ptrdiff_t n = resolve(cell + off[i]);
       if (n < 0) continue;
-      mark[n] = 1;
+      set_mark(std::size_t(n));
       lo = std::min(lo, std::size_t(n));
       hi = std::max(hi, std::size_t(n));
     }
   }
-  for (std::size_t cell = lo; cell <= hi && cell < mark_.size(); ++cell)
-    if (mark[cell]) touched_.push_back(cell);
+  hi = std::min(hi, mark_.size() - 1);
+  const std::size_t span = hi >= lo ? hi - lo + 1 : 0;
+  collect_.run(span, [mark, lo](std::size_t k) { return mark[lo + k] != 0; }, [lo](std::size_t k) { return lo + k; },
+               touched_, span > 8 * p_.parallel_cells);
   const std::size_t nt = touched_.size();
   constexpr int L = Q - 1;  // links per cell
   if (link_nb_.size() < nt * L) {
@@ -206,8 +229,17 @@ void FinesModel::transport(Fluid& fluid) {
     double out = 0.0;
     for (int i = 0; i < L; ++i)
       if (lphi[k * L + i] > 0.0) out += lphi[k * L + i] * conc;
-    const double lim = out > vf_[cell] ? vf_[cell] / out : 1.0;
-    scale_[cell] = conc * lim;  // fines per unit mass leaving the cell
+    if (std::isfinite(out) && std::isfinite(conc)) {
+      const double lim = out > vf_[cell] ? vf_[cell] / out : 1.0;
+      scale_[cell] = conc * lim;  // fines per unit mass leaving the cell
+    } else {
+      // a nearly empty interface cell (mass ~1e-318 against its fines: conc overflows, and
+      // conc * lim would be inf * 0): the limiter binds, all its fines leave over its outflow
+      double sp = 0.0;
+      for (int i = 0; i < L; ++i)
+        if (lphi[k * L + i] > 0.0) sp += lphi[k * L + i];
+      scale_[cell] = sp > 0.0 ? vf_[cell] / sp : 0.0;
+    }
   }
   // pass 2: each link's flux, the same value seen from both of its cells (exact antisymmetry);
   // scale_ is 0 outside the touched cells (reset below), so untouched neighbours give nothing;
@@ -233,10 +265,13 @@ void FinesModel::transport(Fluid& fluid) {
   }
   // Free surface: a cell that emptied this step hands its fines to its fluid neighbours (equally);
   // with none they wait there (still counted) until fluid comes back.
-  if constexpr (requires { fluid.holds_fluid(std::size_t(0)); })
-    for (std::size_t k = 0; k < nt; ++k) {
-      const std::size_t cell = touched_[k];
-      if (vf_[cell] == 0.0 || fluid.holds_fluid(cell)) continue;
+  if constexpr (requires { fluid.holds_fluid(std::size_t(0)); }) {
+    // (a recipient holds fluid, so it is never a cell that emptied: collecting them first and
+    // handing on in their order is the serial loop's result)
+    const std::size_t* tl = touched_.data();
+    collect_.run(nt, [&](std::size_t k) { return vf_[tl[k]] != 0.0 && !fluid.holds_fluid(tl[k]); },
+                 [tl](std::size_t k) { return tl[k]; }, stranded_, nt > p_.parallel_cells);
+    for (const std::size_t cell : stranded_) {
       std::ptrdiff_t nbs[Q];
       int m = 0;
       for (int i = 1; i < Q; ++i) {
@@ -254,14 +289,18 @@ void FinesModel::transport(Fluid& fluid) {
       push(fluid, cell, 0.0);
       ++stranded_moves_;
     }
-  // next step's holders (their order does not matter: the work list is collected by a scan);
-  // marks and limiter reset
-  holders_.clear();
-  for (const std::size_t cell : touched_) {
-    mark_[cell] = 0;
-    scale_[cell] = 0.0;
-    if (vf_[cell] != 0.0) holders_.push_back(cell);
   }
+  // next step's holders (their order does not matter: the work list is collected by a scan);
+  // marks and limiter reset on the way
+  const std::size_t* tl = touched_.data();
+  collect_.run(touched_.size(),
+               [&](std::size_t k) {
+                 const std::size_t cell = tl[k];
+                 mark_[cell] = 0;
+                 scale_[cell] = 0.0;
+                 return vf_[cell] != 0.0;
+               },
+               [tl](std::size_t k) { return tl[k]; }, holders_, touched_.size() > p_.parallel_cells);
 }
 
 }  // namespace coupling::fines

@@ -5,6 +5,7 @@
 // list in its order (it sets the order of the sums of the next step), the seed region, broken
 // particles not yet deposited, and the totals. Not saved: E per cell (rebuilt from the coverage
 // at the start of every update) and the per-step scratch (zero between steps).
+#include <algorithm>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -28,6 +29,7 @@ void FinesModel::save_state(Archive& a, const std::string& prefix) const {
   a.put_value(prefix + "/pending", pending_);
   a.put_value(prefix + "/broken", broken_);
   a.put_value(prefix + "/stranded_moves", std::uint64_t(stranded_moves_));
+  a.put_value(prefix + "/transport_phase", std::int32_t(phase_));
 }
 
 template <class Archive>
@@ -53,6 +55,10 @@ void FinesModel::restore_state(const Archive& a, const std::string& prefix) {
   pending_ = a.template value<double>(prefix + "/pending");
   broken_ = a.template value<double>(prefix + "/broken");
   stranded_moves_ = std::size_t(a.template value<std::uint64_t>(prefix + "/stranded_moves"));
+  // (checkpoints written before transport_interval existed transported every step: phase 0)
+  phase_ = a.has(prefix + "/transport_phase") ? int(a.template value<std::int32_t>(prefix + "/transport_phase")) : 0;
+  if (phase_ < 0 || phase_ >= std::max(1, p_.transport_interval))
+    throw io::StateError("checkpoint: the fines transport phase is outside the scene's transport_interval");
 }
 
 }  // namespace coupling::fines

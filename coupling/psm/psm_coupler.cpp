@@ -21,6 +21,7 @@ PsmCouplerOf<S>::PsmCouplerOf(const lbm::Geometry& geometry, const std::vector<l
   slot_of_cell_.assign(grid_.cells(), -1);
   row_touched_.assign(grid_.sy * grid_.sz, 0);
   local_.resize(omp_get_max_threads());
+  split_.resize(local_.size());
   cov_.uncovered = spans_;
   cov_.parallel_slots = prm_.parallel.psm_slots;
 }
@@ -44,11 +45,16 @@ void PsmCouplerOf<S>::build(const dem::Particles& p) {
   const std::size_t np = p.size();
   const int n[3] = {grid_.nx, grid_.ny, grid_.nz};
   const int sub = prm_.subcells;
-  const int nthreads = int(local_.size());
+  const int nthreads = std::min(int(local_.size()), omp_get_max_threads());
 
-  // 0. forget the last step's covered cells and touched rows (a byte per row of the grid)
-  for (std::size_t c : covered_cells_) slot_of_cell_[c] = -1;
-  covered_cells_.clear();
+  // 0. forget the last build's covered cells (exactly the cells of its covered spans) and touched
+  //    rows (a byte per row of the grid)
+  {
+    const std::size_t nc = cov_.covered.size();
+#pragma omp parallel for schedule(static) if (nc * 8 > prm_.parallel.coverage_slots)
+    for (std::size_t s = 0; s < nc; ++s)
+      std::fill_n(slot_of_cell_.data() + cov_.covered[s].start, cov_.covered[s].length, std::int32_t(-1));
+  }
   std::fill(row_touched_.begin(), row_touched_.end(), std::uint8_t(0));
 
   for (std::size_t i = 0; i < np; ++i)
@@ -56,7 +62,11 @@ void PsmCouplerOf<S>::build(const dem::Particles& p) {
       if (periodic_[a] && 2.0 * units_.length_to_lattice(p.radius[i]) + 2.0 >= n[a])
         throw std::invalid_argument("PsmCoupler: a particle is wider than the periodic box");
   // 1. overlaps per particle; each thread takes a contiguous block of particles, so the
-  //    concatenated lists are in particle order (deterministic for any thread count)
+  //    concatenated lists are in particle order (deterministic for any thread count); the cells
+  //    they cover are marked (-2) on the way, and each thread copies its list to its place
+  pstart_.resize(np + 1);
+  pstart_[0] = 0;
+  if (local_offset_.size() < local_.size() + 1) local_offset_.resize(local_.size() + 1);
 #pragma omp parallel num_threads(nthreads) if (np > prm_.parallel.coverage_spheres)
   {
     const int t = omp_get_thread_num(), nt = omp_get_num_threads();
@@ -64,6 +74,7 @@ void PsmCouplerOf<S>::build(const dem::Particles& p) {
     L.clear();
     const std::size_t i0 = np * std::size_t(t) / std::size_t(nt), i1 = np * std::size_t(t + 1) / std::size_t(nt);
     for (std::size_t i = i0; i < i1; ++i) {
+      pstart_[i + 1] = L.size();  // (the list's length before particle i; made counts below)
       const auto cx = to_lattice(p.x[i]);
       const double r = units_.length_to_lattice(p.radius[i]);
       // the cells that a boundary sample can reach: a sub-cell centre p counts when |p - c| < r + h/2
@@ -98,7 +109,9 @@ void PsmCouplerOf<S>::build(const dem::Particles& p) {
         c.us[1] = units_.velocity_to_lattice(us.y);
         c.us[2] = units_.velocity_to_lattice(us.z);
         L.push_back(c);
-        // the cell's row holds a covered cell (the same byte may be set by several threads)
+        // the cell is covered and its row holds a covered cell (the same values may be stored by
+        // several threads)
+        std::atomic_ref<std::int32_t>(slot_of_cell_[cell]).store(-2, std::memory_order_relaxed);
         std::atomic_ref<std::uint8_t>(row_touched_[std::size_t(q[2]) * grid_.sy + std::size_t(q[1])]).store(1, std::memory_order_relaxed);
         return true;
       };
@@ -129,57 +142,116 @@ void PsmCouplerOf<S>::build(const dem::Particles& p) {
             if (eps > 0.0) emit(x, y, z, eps);
           }
     }
+    // counts per particle of this block, then this thread's list at its offset in contrib_
+    for (std::size_t i = i0; i < i1; ++i) pstart_[i + 1] = (i + 1 < i1 ? pstart_[i + 2] : L.size()) - pstart_[i + 1];
+#pragma omp barrier
+#pragma omp single
+    {
+      local_offset_[0] = 0;
+      for (int s = 0; s < nt; ++s) local_offset_[std::size_t(s) + 1] = local_offset_[std::size_t(s)] + local_[std::size_t(s)].size();
+      contrib_.resize(local_offset_[std::size_t(nt)]);  // (no clear: a vector that keeps its size initialises nothing)
+    }
+    std::copy(L.begin(), L.end(), contrib_.begin() + std::ptrdiff_t(local_offset_[std::size_t(t)]));
   }
-  contrib_.clear();
-  pstart_.assign(np + 1, 0);
-  for (auto& L : local_) contrib_.insert(contrib_.end(), L.begin(), L.end());
-  for (const auto& c : contrib_) ++pstart_[c.particle + 1];
   for (std::size_t i = 0; i < np; ++i) pstart_[i + 1] += pstart_[i];
 
-  // 2. mark covered cells (their rows are marked in 1)
-  for (const auto& c : contrib_) {
-    if (slot_of_cell_[c.cell] == -1) {
-      slot_of_cell_[c.cell] = -2;
-      covered_cells_.push_back(c.cell);
-    }
-  }
-
-  // 3. split the static spans: untouched rows are copied whole; touched rows are cut into runs
-  cov_.uncovered.clear();
-  cov_.covered.clear();
+  // 3. split the static spans: untouched rows are copied whole; touched rows are cut into runs,
+  //    the covered runs numbered in span order (slots). Each thread splits a contiguous block of
+  //    spans with slots from 0, then shifts them by the slots of the blocks before it.
+  const std::size_t nsp = spans_.size();
   std::uint32_t slots = 0;
-  for (const auto& sp : spans_) {
-    if (!row_touched_[sp.start / grid_.sx]) {  // row z sy + y of a cell: its index / sx
-      cov_.uncovered.push_back(sp);
-      continue;
-    }
-    std::uint32_t k = 0;
-    while (k < sp.length) {
-      const bool cov = slot_of_cell_[sp.start + k] != -1;
-      std::uint32_t e = k + 1;
-      while (e < sp.length && (slot_of_cell_[sp.start + e] != -1) == cov) ++e;
-      if (cov) {
-        cov_.covered.push_back({sp.start + k, e - k, slots});
-        for (std::uint32_t j = k; j < e; ++j) slot_of_cell_[sp.start + j] = std::int32_t(slots++);
-      } else {
-        cov_.uncovered.push_back({sp.start + k, e - k});
+#pragma omp parallel num_threads(nthreads) if (np > prm_.parallel.coverage_spheres && nsp > 64)
+  {
+    const int t = omp_get_thread_num(), nt = omp_get_num_threads();
+    auto& S_ = split_[std::size_t(t)];
+    S_.uncovered.clear();
+    S_.covered.clear();
+    std::uint32_t mine = 0;
+    for (std::size_t q = nsp * std::size_t(t) / std::size_t(nt); q < nsp * std::size_t(t + 1) / std::size_t(nt); ++q) {
+      const auto& sp = spans_[q];
+      if (!row_touched_[sp.start / grid_.sx]) {  // row z sy + y of a cell: its index / sx
+        S_.uncovered.push_back(sp);
+        continue;
       }
-      k = e;
+      std::uint32_t k = 0;
+      while (k < sp.length) {
+        const bool cov = slot_of_cell_[sp.start + k] != -1;
+        std::uint32_t e = k + 1;
+        while (e < sp.length && (slot_of_cell_[sp.start + e] != -1) == cov) ++e;
+        if (cov) {
+          S_.covered.push_back({sp.start + k, e - k, mine});
+          mine += e - k;
+        } else {
+          S_.uncovered.push_back({sp.start + k, e - k});
+        }
+        k = e;
+      }
+    }
+    S_.slots = mine;
+#pragma omp barrier
+#pragma omp single
+    {
+      std::size_t nu = 0, nc = 0;
+      std::uint32_t sl = 0;
+      for (int r = 0; r < nt; ++r) {
+        auto& X = split_[std::size_t(r)];
+        X.offsets = {nu, nc, sl};
+        nu += X.uncovered.size();
+        nc += X.covered.size();
+        sl += X.slots;
+      }
+      cov_.uncovered.resize(nu);
+      cov_.covered.resize(nc);
+      slots = sl;
+    }
+    const auto [ou, oc, os] = S_.offsets;
+    std::copy(S_.uncovered.begin(), S_.uncovered.end(), cov_.uncovered.begin() + std::ptrdiff_t(ou));
+    for (std::size_t r = 0; r < S_.covered.size(); ++r) {
+      auto cs = S_.covered[r];
+      cs.slot += std::uint32_t(os);
+      for (std::uint32_t j = 0; j < cs.length; ++j) slot_of_cell_[cs.start + j] = std::int32_t(cs.slot + j);
+      cov_.covered[oc + r] = cs;
     }
   }
   cov_.resize(slots);
 
-  // 4. group contributions by slot (counting sort), sum the moments, cap at 1 (Owen et al. 2011)
+  // 4. group contributions by slot (a stable counting sort: each thread counts and places a
+  //    contiguous block of contributions, after the blocks before it in every slot), sum the
+  //    moments, cap at 1 (Owen et al. 2011)
+  const std::size_t ncon = contrib_.size();
+  const bool par4 = ncon > prm_.parallel.coverage_contributions;
+  const int nt4 = par4 ? nthreads : 1;
+  if (slot_count_.size() < std::size_t(nt4)) slot_count_.resize(std::size_t(nt4));
   by_slot_start_.assign(std::size_t(slots) + 1, 0);
-  for (auto& c : contrib_) {
-    c.slot = slot_of_cell_[c.cell];
-    ++by_slot_start_[std::size_t(c.slot) + 1];
-  }
-  for (std::size_t s = 0; s < slots; ++s) by_slot_start_[s + 1] += by_slot_start_[s];
-  by_slot_.resize(contrib_.size());
+  by_slot_.resize(ncon);
+#pragma omp parallel num_threads(nt4) if (par4)
   {
-    cursor_.assign(by_slot_start_.begin(), by_slot_start_.end() - 1);
-    for (std::size_t k = 0; k < contrib_.size(); ++k) by_slot_[cursor_[std::size_t(contrib_[k].slot)]++] = std::uint32_t(k);
+    const int t = omp_get_thread_num(), nt = omp_get_num_threads();
+    auto& cnt = slot_count_[std::size_t(t)];
+    cnt.assign(slots, 0);
+    const std::size_t k0 = ncon * std::size_t(t) / std::size_t(nt), k1 = ncon * std::size_t(t + 1) / std::size_t(nt);
+    for (std::size_t k = k0; k < k1; ++k) {
+      auto& c = contrib_[k];
+      c.slot = slot_of_cell_[c.cell];
+      ++cnt[std::size_t(c.slot)];
+    }
+#pragma omp barrier
+#pragma omp for schedule(static)
+    for (std::size_t s = 0; s < slots; ++s) {  // per slot: the total, and each thread's start within it
+      std::uint32_t run = 0;
+      for (int r = 0; r < nt; ++r) {
+        const std::uint32_t c = slot_count_[std::size_t(r)][s];
+        slot_count_[std::size_t(r)][s] = run;
+        run += c;
+      }
+      by_slot_start_[s + 1] = run;
+    }
+#pragma omp single
+    for (std::size_t s = 0; s < slots; ++s) by_slot_start_[s + 1] += by_slot_start_[s];
+    for (std::size_t k = k0; k < k1; ++k) {
+      const std::size_t s = std::size_t(contrib_[k].slot);
+      by_slot_[by_slot_start_[s] + cnt[s]++] = std::uint32_t(k);
+    }
   }
   // cells shared by two or more contributions (flag 1: the kernel reads EUU); double: EUU is written
   // within W - 1 slots of a flag (the kernel forms it elsewhere: lbm/psm/psm_kernel.hpp,

@@ -111,9 +111,17 @@ class PsmCouplerOf {
   std::vector<std::vector<Contribution>> local_;  // per thread
   std::vector<std::size_t> pstart_;               // particle -> first contribution
   std::vector<std::int32_t> slot_of_cell_;        // -1: not covered
-  std::vector<std::size_t> covered_cells_;        // cells covered in the last build (to reset)
+  std::vector<std::size_t> local_offset_;         // per thread: where its list starts in contrib_
+  struct SplitPart {                              // per thread: its block of spans, split
+    std::vector<lbm::Span> uncovered;
+    std::vector<lbm::psm::CoveredSpan> covered;
+    std::uint32_t slots = 0;
+    std::array<std::size_t, 3> offsets{0, 0, 0};  // in cov_.uncovered, cov_.covered, slots
+  };
+  std::vector<SplitPart> split_;
+  std::vector<std::vector<std::uint32_t>> slot_count_;  // per thread and slot: counting-sort cursors
   std::vector<std::uint8_t> row_touched_;
-  std::vector<std::uint32_t> by_slot_start_, by_slot_, cursor_;  // contributions grouped by slot
+  std::vector<std::uint32_t> by_slot_start_, by_slot_;  // contributions grouped by slot
   CoverageStats stats_;
 };
 

@@ -189,3 +189,130 @@ TEST(PsmFines, OffTouchesNoCell) {
   EXPECT_EQ(fm.fines_volume(), 1.0);               // but the broken volume is still accounted for
   EXPECT_EQ(fm.stats().cells, 0u);
 }
+
+namespace {
+
+struct Moments {
+  double volume = 0, mean[3] = {0, 0, 0}, var_x = 0;
+};
+
+// A blob of fines carried by a uniform flow through a periodic box: the transport is then a
+// Markov chain with the link jump shares p_c = 6 w_c |c.u| (equilibrium populations: the net flux
+// over link c is 6 w_c rho c.u; upwind), so the centroid moves by exactly u per step, and k
+// steps' flux taken at once (transport_interval k) moves it by k u with the variance of the
+// jumps, k S - (k u_x)^2 per k steps, S = sum over the link pairs of p_c c_x^2.
+Moments advected_blob(int interval, int steps, const std::array<double, 3>& u) {
+  const int nx = 40, ny = 40, nz = 40;  // wide enough that no tail wraps around (it would bias the moments)
+  const lbm::UnitConverter units(1e-3, 1e-4, 1000.0);
+  lbm::FluidParams fp;
+  fp.tau = 0.8;
+  fp.rheology.per_cell_fields = true;
+  lbm::FluidSolver<double> fluid(box(nx, ny, nz, {true, true, true}), fp);
+  fluid.initialize([&](int, int, int, double& rho, std::array<double, 3>& v) { rho = 1.0; v = u; });
+  coupling::psm::PsmCoupler psm(fluid.geometry(), fluid.fluid_spans(), units, {});
+  fluid.attach_coverage(&psm.coverage());
+  FinesParams p;
+  p.mode = Mode::transport;
+  p.rho_s = p.rho_ff;  // the fines leave the density alone: the flow stays uniform
+  p.transport_interval = interval;
+  FinesModel fm(fluid.geometry(), fluid.fluid_spans(), units, p);
+  fm.add_broken(units.length_to_si(1.0) * units.length_to_si(1.0) * units.length_to_si(1.0) * 30.0, at(units, 12.3, 19.1, 20.6));
+  const dem::Particles none;
+  for (int s = 0; s < steps; ++s) {
+    psm.build(none);
+    fm.update(psm.coverage(), fluid);  // the flux of the coming streaming (post-collision populations)
+    fluid.step();
+  }
+  fluid.attach_coverage(nullptr);
+  Moments m;
+  const auto& g = fluid.geometry().grid();
+  double s1[3] = {0, 0, 0}, s2 = 0;
+  for (int z = 1; z <= nz; ++z)
+    for (int y = 1; y <= ny; ++y)
+      for (int x = 1; x <= nx; ++x) {
+        const double v = fm.fines_in_cell(g.index(x, y, z));
+        m.volume += v;
+        s1[0] += v * x;
+        s1[1] += v * y;
+        s1[2] += v * z;
+        s2 += v * x * x;
+      }
+  for (int a = 0; a < 3; ++a) m.mean[a] = s1[a] / m.volume;
+  m.var_x = s2 / m.volume - m.mean[0] * m.mean[0];
+  return m;
+}
+
+}  // namespace
+
+TEST(PsmFines, TransportIntervalTakesKStepsOfFluxAtOnce) {
+  const std::array<double, 3> u{0.05, 0.02, 0.0};
+  double S = 0.0;  // sum over link pairs (one direction each, c.u > 0) of 6 w |c.u| c_x^2
+  for (int i = 1; i < lbm::d3q19::Q; ++i) {
+    const auto& c = lbm::d3q19::c[i];
+    const double cu = c[0] * u[0] + c[1] * u[1] + c[2] * u[2];
+    if (cu > 0.0) S += 6.0 * lbm::d3q19::w[i] * cu * c[0] * c[0];
+  }
+  // 8 steps place the blob (every interval divides 8), then 96 steps of transport
+  const int n0 = 8, n1 = 104;
+  for (const int k : {1, 2, 4}) {
+    const Moments a = advected_blob(k, n0, u), b = advected_blob(k, n1, u);
+    const double steps = n1 - n0;
+    EXPECT_NEAR(b.volume, a.volume, 1e-13 * a.volume) << "k = " << k;
+    for (int d = 0; d < 3; ++d) EXPECT_NEAR(b.mean[d] - a.mean[d], steps * u[d], 1e-9) << "k = " << k << ", axis " << d;
+    const double want = steps * (S - k * u[0] * u[0]);
+    EXPECT_NEAR(b.var_x - a.var_x, want, 1e-9 * want + 1e-9) << "k = " << k;
+    std::printf("[fines interval] k = %d: centroid moved %.6f cells in x (u t = %.6f), variance +%.6f (Markov chain %.6f)\n", k,
+                b.mean[0] - a.mean[0], steps * u[0], b.var_x - a.var_x, want);
+  }
+}
+
+namespace {
+
+// A fluid whose populations and cell masses the test sets: a uniform flow, one cell nearly empty.
+struct NearlyEmptyCellFluid {
+  std::array<std::vector<double>, lbm::d3q19::Q> P;
+  std::vector<double> m;
+  std::map<std::size_t, double> rho, mult;
+  bool has_rheology_fields() const { return true; }
+  void set_fluid_density(std::size_t c, double r) { rho[c] = r; }
+  void set_viscosity_multiplier(std::size_t c, double x) { mult[c] = x; }
+  const std::array<std::vector<double>, lbm::d3q19::Q>& populations() const { return P; }
+  double population(int i, std::size_t c) const { return P[i][c]; }
+  double cell_mass(std::size_t c) const { return m[c]; }
+};
+
+}  // namespace
+
+// An interface cell emptied down to a denormal mass (1e-318, met on the slope run) while it still
+// holds fines: its concentration per unit mass overflows. The transport must stay finite and
+// conservative (it produced NaN: inf concentration times a zero limiter).
+TEST(PsmFines, NearlyEmptyCellHoldingFinesStaysFinite) {
+  const int n = 8;
+  const lbm::Geometry geo = box(n, n, n, {true, true, true});
+  const lbm::UnitConverter units(1e-3, 1e-4, 1000.0);
+  NearlyEmptyCellFluid fl;
+  const std::size_t cells = geo.grid().cells();
+  for (int i = 0; i < lbm::d3q19::Q; ++i) {
+    const auto& c = lbm::d3q19::c[i];
+    fl.P[i].assign(cells, lbm::d3q19::w[i] * (1.0 + 3.0 * 0.05 * c[0]));  // uniform flow along x, rho = 1
+  }
+  fl.m.assign(cells, 1.0);
+  FinesParams p;
+  p.mode = Mode::transport;
+  FinesModel fm(geo, geo.fluid_spans(), units, p);
+  const double V = 2.0 * units.length_to_si(1.0) * units.length_to_si(1.0) * units.length_to_si(1.0);
+  fm.add_broken(V, at(units, 4.0, 4.0, 4.0));
+  lbm::psm::SolidCoverage cov;
+  fm.update(cov, fl);  // places the fines, one transport step
+  const std::size_t empty = geo.grid().index(4, 4, 4);
+  ASSERT_GT(fm.fines_in_cell(empty), 0.0);
+  fl.m[empty] = 1e-318;
+  for (int s = 0; s < 3; ++s) fm.update(cov, fl);
+  double sum = 0.0;
+  for (std::size_t c = 0; c < cells; ++c) {
+    ASSERT_TRUE(std::isfinite(fm.fines_in_cell(c))) << "cell " << c;
+    ASSERT_GE(fm.fines_in_cell(c), -1e-18) << "cell " << c;
+    sum += fm.fines_in_cell(c);
+  }
+  EXPECT_NEAR(sum, V, 1e-13 * V);
+}
