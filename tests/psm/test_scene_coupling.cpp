@@ -39,6 +39,16 @@ TEST(PsmScene, DefaultsValuesAndErrors) {
   fails("[fines]\ndensity = 2000.0\n", "off", "fines");            // table without the effect
   fails("[fines]\nseed_block = 3\n", "transport", "seed_block");   // seed-only key
   fails("[fines]\ndensity = -1.0\n", "seed", "density");
+  fails("[fines]\ntransport_interval = 2\n", "seed", "transport_interval");  // transport-only key
+  fails("[fines]\ntransport_interval = 0\n", "transport", "transport_interval");
+  fails("[fines]\ntransport_interval = 17\n", "transport", "transport_interval");
+  {
+    const auto r = SceneReader::from_string("[fines]\ntransport_interval = 4\n");
+    const auto s = scene::read_coupling(std::nullopt, r.root().optional_table("fines"), "transport");
+    EXPECT_EQ(scene::coupling_params(s, 1000.0, 2000.0).fines.transport_interval, 4);
+    EXPECT_EQ(scene::coupling_params(scene::read_coupling(std::nullopt, std::nullopt, "transport"), 1000.0, 2000.0)
+                  .fines.transport_interval, 1);  // the exact path by default
+  }
 }
 
 // Sub-cycling: n from the two time steps, or fixed by the scene.

@@ -13,22 +13,23 @@ using namespace resume_test;
 
 namespace {
 
-std::string mini_scene(const std::string& fines = "transport") {
+std::string mini_scene(const std::string& fines = "transport", const std::string& extra = "") {
   std::string t = slurp(fs::path(DEBRIS_SOURCE_DIR) / "data/scenes/slope_impact_mini.toml");
   replace(t, "fines = \"transport\"", "fines = \"" + fines + "\"");
   replace(t, "end = 1.6", "end = 0.3");
   replace(t, "crushing_strength = 1.0e4", "crushing_strength = 2.0e2");
   replace(t, "frame_interval = 0.4", "frame_interval = 1.0");
   replace(t, "data/materials/table1.toml", std::string(DEBRIS_SOURCE_DIR) + "/data/materials/table1.toml");
-  return t + "\n[checkpoint]\ninterval = 0.25\n";
+  return t + "\n[checkpoint]\ninterval = 0.25\n" + extra;
 }
 
 // Runs the miniature whole and stopped at 0.15 s + resumed; checks that the stop's checkpoint held
 // broken spheres and fines (in the fines dataset `fines_list`), and that the outputs and the
 // checkpoint both runs write at t = 0.25 s are the same bits.
-void expect_bitwise_resume(const std::string& name, const std::string& fines, const std::string& fines_list) {
+void expect_bitwise_resume(const std::string& name, const std::string& fines, const std::string& fines_list,
+                           const std::string& extra = "") {
   const auto dir = fresh_dir(name);
-  ASSERT_NO_FATAL_FAILURE(full_and_resumed(dir, mini_scene(fines), "0.15"));
+  ASSERT_NO_FATAL_FAILURE(full_and_resumed(dir, mini_scene(fines, extra), "0.15"));
   EXPECT_EQ(difference(dir / "full/series.h5", dir / "half/series.h5"), "");
   EXPECT_EQ(difference(dir / "full/profile.h5", dir / "half/profile.h5"), "");
   const auto half = io::list_checkpoints((dir / "half/checkpoints").string());
@@ -50,6 +51,12 @@ void expect_bitwise_resume(const std::string& name, const std::string& fines, co
 
 TEST(ResumeCoupled, SlopeImpactMiniWithFinesTransportResumedHalfWayIsBitForBit) {
   expect_bitwise_resume("coupled_transport", "transport", "holders");
+}
+
+// Transport every 7th step: the stop at step 300 falls at phase 6 of the interval, which the
+// checkpoint must carry (a resume that restarted the phase would transport on other steps).
+TEST(ResumeCoupled, SlopeImpactMiniWithFinesTransportEvery7thStepResumedMidIntervalIsBitForBit) {
+  expect_bitwise_resume("coupled_transport_k7", "transport", "holders", "[fines]\ntransport_interval = 7\n");
 }
 
 TEST(ResumeCoupled, SlopeImpactMiniWithSeededFinesResumedHalfWayIsBitForBit) {
