@@ -492,13 +492,18 @@ template <class T, class Relax>
 void FreeSurfaceSolver<T, Relax>::stream_exchange_collide() {
   // Covered liquid/interface cells are flagged for the kernel only (kSolid), then unflagged.
   auto mark = [this](bool on) {
-    for (const auto& sp : coverage_->covered)
+    const auto& covered = coverage_->covered;
+    const std::size_t n = covered.size();
+#pragma omp parallel for schedule(static) if (coverage_->slots > p_.parallel.psm_slots)
+    for (std::size_t s = 0; s < n; ++s) {
+      const auto& sp = covered[s];
       for (std::uint32_t k = 0; k < sp.length; ++k) {
         const std::size_t cell = sp.start + k;
         if (!(flags_[cell] & (fs::kLiquid | fs::kInterface))) continue;
         if (on) { flags_[cell] |= fs::kSolid; slot_[cell] = sp.slot + k; }
         else flags_[cell] &= std::uint8_t(~fs::kSolid);
       }
+    }
   };
   if (coverage_) mark(true);
   std::visit([this](const auto& col) { kernel(col); }, collision_);
