@@ -6,6 +6,8 @@
 // Nothing is written on bad input; an existing non-empty DIR is refused unless --force.
 #include <CLI/CLI.hpp>
 
+#include "apps/cli_parse.hpp"
+
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -30,7 +32,7 @@ int main(int argc, char** argv) {
   app.add_flag("--force", force, "write into an existing non-empty output directory");
   app.add_option("--cells-per-width", cells, "override dam_break.cells_per_width (a/dx)");
   app.add_flag("--no-plot", no_plot, "skip the PNG plots");
-  CLI11_PARSE(app, argc, argv);
+  if (const int rc = apps::parse_command_line(app, argc, argv); rc >= 0) return rc;
 
   scene::DamBreakScene sc;
   std::vector<std::array<double, 2>> ref_front, ref_height;

@@ -3,6 +3,8 @@
 // HDF5 time series and final fields under DIR, and plots them. On bad input it exits 2 and writes
 // nothing; a run that goes numerically wrong exits 3 with where and why.
 #include <CLI/CLI.hpp>
+
+#include "apps/cli_parse.hpp"
 #include <omp.h>
 
 #include <csignal>
@@ -37,7 +39,7 @@ int main(int argc, char** argv) {
   app.add_option("--stop-at", stop_at, "stop as on SIGTERM (checkpoint, exit 130) once the simulated time reaches this [s]");
   app.add_flag("--force", force, "overwrite a non-empty output directory");
   app.add_flag("--no-plots", no_plots, "skip the PNG plots");
-  CLI11_PARSE(app, argc, argv);
+  if (const int rc = apps::parse_command_line(app, argc, argv); rc >= 0) return rc;
   if (resume.empty() && (scene_path.empty() || out.empty())) {
     std::fprintf(stderr, "simulate: error: give --scene FILE --out DIR, or --resume DIR\n");
     return 2;

@@ -7,6 +7,8 @@
 // Bad input exits 2 and writes nothing; a tripped watchdog exits 3; an output error exits 4.
 #include <CLI/CLI.hpp>
 
+#include "apps/cli_parse.hpp"
+
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -123,7 +125,7 @@ int main(int argc, char** argv) {
   app.add_option("--smoothing", smoothing, "width of the centred moving average of the forces [s]")->check(CLI::Range(0.0, 10.0));
   app.add_flag("--no-frames", no_frames, "skip particle and OpenVDB frames");
   app.add_flag("--no-plots", no_plots, "skip the PNG plots");
-  CLI11_PARSE(app, argc, argv);
+  if (const int rc = apps::parse_command_line(app, argc, argv); rc >= 0) return rc;
   if (sweep && case_id > 0) {
     std::fprintf(stderr, "slope_impact: error: give --case N or --sweep, not both\n");
     return 2;
