@@ -8,6 +8,8 @@
 //             ext_torque, held over the sub-steps
 //   dem       n_sub DEM steps of dt_fluid / n_sub (n_sub from the two time steps, or fixed)
 //   fines     breakage events -> fines volume -> rho_f, mu_f per cell (Eq. 1-3)  coupling/fines/
+//   (free surface with `displacement`: after the fluid step, the water the particles displaced is
+//   put in flight, so the water volume W is conserved: coupling/water_volume.hpp)
 //
 //   coupling::CoupledStep<double> cs(fluid, dem, units, params);   // plain core; attaches the coverage
 //   coupling::CoupledStepT<lbm::FreeSurfaceSolver<T, R>> cs(...);   // free surface
@@ -26,6 +28,7 @@
 
 #include "coupling/fines/fines_model.hpp"
 #include "coupling/psm/psm_coupler.hpp"
+#include "coupling/water_volume.hpp"
 #include "coupling/watchdog_error.hpp"
 #include "dem/dem_system.hpp"
 #include "lbm/fluid_solver.hpp"
@@ -38,6 +41,9 @@ struct CouplingParams {
   int dem_substeps = 0;      // > 0: fixed by the scene; 0: ceil(dt_fluid / dt_dem_max)
   double dem_dt_max = 0.0;   // s; 0: the DEM's own limit (dem::System::time_step_limits().dt_max)
   bool move_particles = true;  // false: forces are computed and stored, particles stay (tests)
+  // Free surface only: the particles displace the water (coupling/water_volume.hpp); false: the
+  // lattice liquid keeps its mass and particles are porous to the surface (the scenes' default is true)
+  bool displacement = false;
   fines::FinesParams fines{};
 };
 
@@ -66,6 +72,14 @@ class CoupledStepT {
   void advance_dem();
   void update_fines();
 
+  // Displacement (free surface): the water W now and the volume it is held at (lattice mass,
+  // coupling/water_volume.hpp): its value at construction plus the volume broken since, both as of
+  // the last coverage (a grain broken after it still covers its cells).
+  bool displaces_water() const { return p_.displacement; }
+  double water_volume() const;
+  double water_target() const;
+  double water_target_at_start() const { return water0_; }
+
   int substeps() const { return n_sub_; }
   double dem_dt() const { return units_.dt() / n_sub_; }
   const StageTimes& times() const { return times_; }
@@ -85,6 +99,8 @@ class CoupledStepT {
 
  private:
   void choose_substeps();
+  void conserve_water();
+  static constexpr bool kFreeSurface = requires(Fluid& f) { f.add_mass_in_flight(0.0); };
   Fluid& fluid_;
   dem::System& dem_;
   lbm::UnitConverter units_;
@@ -95,6 +111,9 @@ class CoupledStepT {
   int n_sub_ = 1;
   std::size_t n_particles_checked_ = std::size_t(-1);
   StageTimes times_;
+  double water0_ = 0.0, broken0_ = 0.0;  // W and the DEM's broken volume [m^3] when W was taken
+  double broken_at_coverage_ = 0.0;      // the DEM's broken volume when the coverage was built [m^3]
+  bool water0_pending_ = false;          // W to be taken at the next coverage (old checkpoints)
 };
 
 // The plain fluid core coupled to the DEM (instantiated in coupled_step.cpp).

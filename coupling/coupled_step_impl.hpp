@@ -18,6 +18,35 @@ CoupledStepT<Fluid>::CoupledStepT(Fluid& fluid, dem::System& dem, const lbm::Uni
     throw std::invalid_argument("coupling: fines need the fluid's per-cell density and viscosity fields");
   fluid_.attach_coverage(&psm_.coverage());
   choose_substeps();
+  if (p_.displacement) {
+    if constexpr (!kFreeSurface) throw std::invalid_argument("coupling: displacement needs the free surface");
+    psm_.build(dem_.particles());  // the particles present now are in the water (W excludes them)
+    water0_ = water_volume();
+    broken0_ = broken_at_coverage_ = dem_.broken_volume();
+  }
+}
+
+template <class Fluid>
+double CoupledStepT<Fluid>::water_volume() const {
+  if constexpr (kFreeSurface) return coupling::water_volume(fluid_, psm_.coverage());
+  else return 0.0;
+}
+
+template <class Fluid>
+double CoupledStepT<Fluid>::water_target() const {
+  const double dx = units_.dx();
+  return water0_ + (broken_at_coverage_ - broken0_) / (dx * dx * dx);
+}
+
+// After the fluid step, under the coverage it ran with: the water's deficit goes in flight.
+template <class Fluid>
+void CoupledStepT<Fluid>::conserve_water() {
+  if constexpr (kFreeSurface) {
+    if (!p_.displacement) return;
+    const auto t0 = detail::clock::now();
+    fluid_.add_mass_in_flight(water_target() - water_volume());
+    times_.fluid += detail::since(t0);
+  }
 }
 
 template <class Fluid>
@@ -42,6 +71,12 @@ void CoupledStepT<Fluid>::update_coverage() {
                           "fluid forces on it are non-finite (the fluid blew up: lower time.lattice_velocity or dt)");
     }
   psm_.build(P);
+  broken_at_coverage_ = dem_.broken_volume();  // the coverage and the broken volume of one instant
+  if (water0_pending_) {  // resumed from a checkpoint written before displacement existed
+    water0_ = water_volume();
+    broken0_ = dem_.broken_volume();
+    water0_pending_ = false;
+  }
   times_.coverage += detail::since(t0);
 }
 
@@ -89,6 +124,7 @@ template <class Fluid>
 void CoupledStepT<Fluid>::step() {
   update_coverage();
   fluid_step();
+  conserve_water();
   update_forces();
   advance_dem();
   update_fines();

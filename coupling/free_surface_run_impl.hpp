@@ -76,7 +76,12 @@ struct FreeSurfaceRunT final : Simulation::FluidRun {
   std::size_t memory() const override {
     return solver.grid().cells() * (2 * 19 * sizeof(T) + 24 + 2 * sizeof(T) * (mult.empty() ? 0 : 1));
   }
-  double mass() const override { return solver.total_mass(); }
+  // The conserved fluid quantity (the drift watchdog's): the lattice mass, or with displacement the
+  // water less the volume broken since it was taken (coupling/water_volume.hpp).
+  double mass() const override {
+    if (coupled && coupled->displaces_water()) return coupled->water_volume() - (coupled->water_target() - coupled->water_target_at_start());
+    return solver.total_mass();
+  }
   // Checkpoints: the solver, the per-cell fields the fines set (caller-owned, so not the solver's)
   // and the coupled step's own state; the particles are the Simulation's (dem/).
   void save(io::StateWriter& w) const override {
@@ -134,6 +139,7 @@ struct FreeSurfaceRunT final : Simulation::FluidRun {
     r.mean_velocity_x = n ? uc.velocity_to_si(ux / double(n)) : 0.0;
     r.max_speed = uc.velocity_to_si(umax);
     r.front_x_liquid = uc.length_to_si(front);
+    r.water_volume = (coupled ? coupled->water_volume() : solver.total_mass()) * dv;
     r.wall_forces.resize(nwalls);
     for (int w = 0; w < nwalls && w < solver.geometry().wall_count(); ++w) {
       const auto f = solver.wall_force(w);

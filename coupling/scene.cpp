@@ -312,7 +312,8 @@ Scene parse_scene(const SceneReader& reader) {
     root.fail("particles", "given, but effects.particles = false; remove the table or enable the particles");
   }
   if (s.effects.particles && s.effects.fluid) {
-    s.coupling = read_coupling(root.optional_table("coupling"), root.optional_table("fines"), s.effects.fines);
+    s.coupling = read_coupling(root.optional_table("coupling"), root.optional_table("fines"), s.effects.fines,
+                               s.effects.free_surface);
     if (s.coupling.fines_rheology == "viscosity_and_yield") {
       s.coupling.yield_correlation = resolve_path(s.coupling.yield_correlation, s.file);
       const auto c = coupling::fines::load_yield_correlation(s.coupling.yield_correlation, s.coupling.yield_sample);

@@ -5,12 +5,17 @@
 namespace scene {
 
 CouplingSI read_coupling(const std::optional<Table>& coupling, const std::optional<Table>& fines,
-                         const std::string& fines_mode) {
+                         const std::string& fines_mode, bool free_surface) {
   CouplingSI s;
+  s.displacement = free_surface;
   if (coupling) {
     s.subcells = int(coupling->integer_or("subcells", 5, 1, 16));
     s.dem_substeps = int(coupling->integer_or("dem_substeps", 0, 0, 100000));
     s.dem_dt_max = coupling->number_or("dem_dt_max", 0.0, {.min = 0.0, .min_inclusive = false}, "s");
+    if (coupling->has("displacement") && !free_surface)
+      coupling->fail("displacement", "is a key of the free surface only (effects.free_surface = false): without a "
+                                     "surface the particles cannot displace the liquid");
+    if (free_surface) s.displacement = coupling->boolean_or("displacement", true);
     coupling->finish();
   }
   if (fines_mode != "off" && fines_mode != "seed" && fines_mode != "transport")
@@ -43,6 +48,7 @@ coupling::CouplingParams coupling_params(const CouplingSI& s, double rho_fluid, 
   p.psm.subcells = s.subcells;
   p.dem_substeps = s.dem_substeps;
   p.dem_dt_max = s.dem_dt_max;
+  p.displacement = s.displacement;
   p.fines.mode = s.fines == "seed" ? coupling::fines::Mode::seed
                  : s.fines == "transport" ? coupling::fines::Mode::transport
                                           : coupling::fines::Mode::off;

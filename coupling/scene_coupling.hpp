@@ -8,6 +8,10 @@
 //                              the two time steps (ceil(dt_fluid / dt_dem_max))
 //                dem_dt_max    number > 0 [s], optional: caps the DEM step (default: the DEM's own
 //                              Rayleigh/Hertz limit)
+//                displacement  boolean, default true (free surface only; an error otherwise): the
+//                              particles displace the water, whose volume is conserved
+//                              (coupling/water_volume.hpp); false: the lattice liquid keeps its mass
+//                              and the particles are porous to the surface (before session 13)
 //   [fines]      (only with effects.fines = "seed" | "transport"; an error otherwise)
 //                density       number > 0 [kg/m^3], default: the breakable material's density
 //                              (rho_s of Eq. 2)
@@ -39,6 +43,7 @@ struct CouplingSI {
   int subcells = 5;
   int dem_substeps = 0;
   double dem_dt_max = 0.0;  // s, 0 = DEM limit
+  bool displacement = false;  // free surface: true unless the scene says false
   std::string fines = "off";
   double fines_density = 0.0;  // kg/m^3, 0 = the breakable material's
   int seed_block = 4;
@@ -50,10 +55,11 @@ struct CouplingSI {
   double yield_alpha1 = 0.0, yield_beta1 = 0.0, yield_v_max = 1.0;  // the sample's tau_y law (set by the scene loader from the file)
 };
 
-// `fines_mode` is effects.fines (validated by the lead's loader; re-checked here). Calls finish()
-// on both tables. Throws SceneError naming the key, the value and what is accepted.
+// `fines_mode` is effects.fines (validated by the lead's loader; re-checked here), `free_surface`
+// effects.free_surface. Calls finish() on both tables. Throws SceneError naming the key, the value
+// and what is accepted.
 CouplingSI read_coupling(const std::optional<Table>& coupling, const std::optional<Table>& fines,
-                         const std::string& fines_mode);
+                         const std::string& fines_mode, bool free_surface = false);
 
 // Lattice/driver parameters from the SI keys. `rho_fluid` [kg/m^3] is the scene fluid's density,
 // `rho_breakable` the breakable material's (used when [fines] density is not given).

@@ -43,6 +43,8 @@ struct Record {
   double front_x_bulk = 0;               // m, 90th percentile of particle x (the bulk's front: not
                                          // set by the few spheres that run ahead)
   double front_x_liquid = 0;             // m, free surface: farthest cell centre with fill >= 1/2
+  double water_volume = 0;               // m^3, free surface: the water (coupling/water_volume.hpp; the
+                                         // lattice liquid less the solids in it), lattice mass x dx^3
   // Fines (coupled free surface with effects.fines): volume in the fluid, mean/max v over the cells
   // holding fines, and their count
   double fines_volume = 0, fines_mean_v = 0, fines_max_v = 0, fines_cells = 0;

@@ -102,6 +102,7 @@ int main(int argc, char** argv) {
     cols.push_back({"broken_volume", "m^3", "volume of broken particles"});
     cols.push_back({"solid_volume", "m^3", "volume of the particles present"});
     cols.push_back({"front_x", "m", "granular front: largest particle x"});
+    if (sim->has_fluid()) cols.push_back({"water_volume", "m^3", "water in the liquid: the lattice liquid less the solids in it"});
     for (const auto& w : sim->solid_wall_names())
       for (const char* ax : {"x", "y", "z"}) cols.push_back({"solid_force_" + w + "_" + ax, "N", "particle contact force on wall " + w});
   }
@@ -129,6 +130,7 @@ int main(int argc, char** argv) {
       if (sim->has_fluid()) row.insert(row.end(), {r.front_x_liquid, r.tau_capped, r.tau_clamped});
       if (sim->has_particles()) {
         row.insert(row.end(), {r.kinetic_energy_solid, r.particles, r.broken_volume, r.solid_volume, r.front_x});
+        if (sim->has_fluid()) row.push_back(r.water_volume);
         for (const auto& f : r.solid_wall_forces) row.insert(row.end(), f.begin(), f.end());
       }
       series.append(row);

@@ -78,7 +78,8 @@ CaseSeries run_case(const scene::Scene& sc, const std::string& out, const RunOpt
       {"fines_mean_v", "1", "mean fines fraction v over the cells holding fines"},
       {"fines_mean_yield", "Pa", "mean yield stress over the cells holding fines (0 unless the law takes it per cell)"},
       {"unyielded_cells", "1", "liquid/interface cells at the viscosity cap (below the yield stress) in the last step"},
-      {"mass_error", "1", "relative change of the fluid mass"},
+      {"mass_error", "1", "relative change of the fluid's conserved quantity (with displacement: the water less the broken volume)"},
+      {"water_volume", "m^3", "water in the liquid: the lattice liquid less the solids in it (coupling/water_volume.hpp)"},
       {"kinetic_energy_fluid", "J", "kinetic energy of the liquid"},
       {"kinetic_energy_solid", "J", "kinetic energy of the particles"},
       {"wall_time", "s", "wall-clock time since the start"}};
@@ -106,7 +107,7 @@ CaseSeries run_case(const scene::Scene& sc, const std::string& out, const RunOpt
     const double front_bulk = n0 > 0 ? r.front_x_bulk : r.front_x_liquid;
     const std::vector<double> row = {r.time, ff, fs, ff + fs, front, r.front_x_liquid, r.front_x, front_bulk, d.mixture(), d.liquid,
                                      d.granular, r.particles, n0 - r.particles, r.broken_volume, r.solid_volume,
-                                     r.fines_volume, r.fines_mean_v, r.fines_mean_yield, r.tau_capped, r.mass_error, r.kinetic_energy,
+                                     r.fines_volume, r.fines_mean_v, r.fines_mean_yield, r.tau_capped, r.mass_error, r.water_volume, r.kinetic_energy,
                                      r.kinetic_energy_solid, progress.elapsed()};
     series.append(row);
     auto push = [](std::vector<double>& v, double a) { v.push_back(a); };

@@ -173,6 +173,9 @@ class FreeSurfaceSolver {
 
   double total_mass() const;       // sum of m over liquid+interface cells plus the pool
   double excess_in_flight() const { return pool_; }
+  // Adds dm (lattice mass, either sign) to the excess in flight, which the next step spreads equally
+  // over the interface cells (step 5): the water that particles displace (coupling/water_volume.hpp).
+  void add_mass_in_flight(double dm) { pool_ += dm; }
   std::size_t active_cells() const { return active_cells_; }  // liquid + interface
   std::size_t visited_rows() const { return spans_rows_; }
   const ConversionCounts& last_conversions() const { return conv_; }

@@ -51,6 +51,24 @@ TEST(PsmScene, DefaultsValuesAndErrors) {
   }
 }
 
+// Displacement: on by default with the free surface, off by the scene's word, refused without a surface.
+TEST(PsmScene, DisplacementOnTheFreeSurfaceOnly) {
+  EXPECT_TRUE(scene::coupling_params(scene::read_coupling(std::nullopt, std::nullopt, "off", true), 1000.0, 2000.0).displacement);
+  EXPECT_FALSE(scene::coupling_params(scene::read_coupling(std::nullopt, std::nullopt, "off", false), 1000.0, 2000.0).displacement);
+  const auto off = SceneReader::from_string("[coupling]\ndisplacement = false\n");
+  EXPECT_FALSE(scene::read_coupling(off.root().optional_table("coupling"), std::nullopt, "off", true).displacement);
+  const auto on = SceneReader::from_string("[coupling]\ndisplacement = true\n");
+  try {
+    scene::read_coupling(on.root().optional_table("coupling"), std::nullopt, "off", false);
+    ADD_FAILURE() << "displacement accepted without a free surface";
+  } catch (const scene::SceneError& e) {
+    EXPECT_NE(std::string(e.what()).find("displacement"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("free surface"), std::string::npos) << e.what();
+  }
+  const auto bad = SceneReader::from_string("[coupling]\ndisplacement = 1\n");
+  EXPECT_THROW(scene::read_coupling(bad.root().optional_table("coupling"), std::nullopt, "off", true), scene::SceneError);
+}
+
 // Sub-cycling: n from the two time steps, or fixed by the scene.
 TEST(PsmScene, SubstepsFromTheTwoTimeSteps) {
   EXPECT_EQ(coupling::dem_substeps(5e-6, 5e-7, 0), 10);   // the paper's Table 1 pair
