@@ -1,11 +1,11 @@
 #include "case_summary.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <sstream>
 
 #include "coupling/analysis/impact_analysis.hpp"
-#include "coupling/analysis/power_law_fit.hpp"
 #include "io/output_dir.hpp"
 #include "io/time_series.hpp"
 
@@ -15,8 +15,16 @@ namespace {
 
 double max_of(const std::vector<double>& v) { return v.empty() ? 0.0 : *std::max_element(v.begin(), v.end()); }
 
+}  // namespace
+
+std::string shortest_decimal(double v) {
+  char b[32];
+  const auto r = std::to_chars(b, b + sizeof b, v);
+  return std::string(b, r.ptr);
+}
+
 // (name, value) pairs in a fixed order: the one list both the CSV and the JSON are written from.
-std::vector<std::pair<std::string, double>> fields(const CaseSummary& c) {
+SummaryFields summary_fields(const CaseSummary& c) {
   const double nan = std::nan("");
   return {{"case", double(c.case_id)},
           {"smoothing_s", c.smoothing},
@@ -68,24 +76,23 @@ std::vector<std::pair<std::string, double>> fields(const CaseSummary& c) {
           {"stage_fines_s", c.stage_fines}};
 }
 
+namespace {
+
 std::string num(double v) {
   if (!std::isfinite(v)) return "null";
-  std::ostringstream o;
-  o.precision(10);
-  o << v;
-  return o.str();
+  return shortest_decimal(v);
 }
 
 std::string csv_header(const CaseSummary& c) {
   std::string h = "label";
-  for (const auto& [k, v] : fields(c)) h += "," + k;
+  for (const auto& [k, v] : summary_fields(c)) h += "," + k;
   return h + "\n";
 }
 
 std::string csv_row(const CaseSummary& c) {
   std::string r(1, '"');  // built by appends (GCC 12 warns falsely on a literal + string chain here)
   r.append(c.label).push_back('"');
-  for (const auto& [k, v] : fields(c)) {
+  for (const auto& [k, v] : summary_fields(c)) {
     r.push_back(',');
     if (std::isfinite(v)) r.append(num(v));
   }
@@ -95,7 +102,7 @@ std::string csv_row(const CaseSummary& c) {
 
 std::string json_object(const CaseSummary& c, const std::string& indent) {
   std::string j = indent + "{\"label\": \"" + c.label + "\"";
-  for (const auto& [k, v] : fields(c)) j += ",\n" + indent + " \"" + k + "\": " + num(v);
+  for (const auto& [k, v] : summary_fields(c)) j += ",\n" + indent + " \"" + k + "\": " + num(v);
   return j + "}";
 }
 
@@ -179,35 +186,6 @@ void write_summary(const std::string& dir, const CaseSummary& c, const CaseSerie
                                {"force_solid", "N", analysis::moving_average(s.f_solid, dt, c.smoothing)},
                                {"force_fluid", "N", analysis::moving_average(s.f_fluid, dt, c.smoothing)}},
                               {{"smoothing", "centred moving average of " + num(c.smoothing) + " s"}});
-}
-
-void write_sweep(const std::string& dir, const std::vector<CaseSummary>& cases) {
-  if (cases.empty()) return;
-  std::string csv = csv_header(cases.front()), json = "[\n";
-  for (std::size_t k = 0; k < cases.size(); ++k) {
-    csv += csv_row(cases[k]);
-    json += json_object(cases[k], "  ") + (k + 1 < cases.size() ? ",\n" : "\n");
-  }
-  io::write_text_atomically(dir + "/sweep_summary.csv", csv);
-  io::write_text_atomically(dir + "/sweep_summary.json", json + "]\n");
-  // seed Eq. 6 fitted over the cases, beside Cui et al. (2015): alpha = 5.3 Fr^-1.5
-  std::vector<double> fr, al, frb, alb;
-  for (const auto& c : cases) {
-    fr.push_back(c.froude);
-    al.push_back(c.alpha);
-    frb.push_back(c.froude_bulk);
-    alb.push_back(c.alpha_bulk);
-  }
-  auto fit_json = [](const char* name, const analysis::PowerLawFit& f) {
-    return "  \"" + std::string(name) + "\": {\"points\": " + std::to_string(f.n) + ", \"a\": " + num(f.a) + ", \"a_95\": [" +
-           num(f.a_lo) + ", " + num(f.a_hi) + "], \"b\": " + num(f.b) + ", \"b_95\": [" + num(f.b_lo) + ", " + num(f.b_hi) +
-           "], \"r2_loglog\": " + num(f.r2) + "}";
-  };
-  const std::string fits = "{\n  \"model\": \"alpha = a Fr^b (seed Eq. 6), least squares in log-log, 95% intervals (Student t)\",\n"
-                           "  \"cui_2015\": {\"a\": 5.3, \"b\": -1.5},\n" +
-                           fit_json("surge", analysis::fit_power_law(fr, al)) + ",\n" +
-                           fit_json("bulk", analysis::fit_power_law(frb, alb)) + "\n}\n";
-  io::write_text_atomically(dir + "/sweep_alpha_fit.json", fits);
 }
 
 }  // namespace slope

@@ -4,6 +4,7 @@
 // depth h at the gauge, Fr, P_max, alpha beside Cui et al. (2015), mobility and fines figures.
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "case_run.hpp"
@@ -41,9 +42,13 @@ struct CaseSummary {
 
 CaseSummary summarize(const CaseSeries& s, int case_id, double v_fines_table2, double smoothing_width);
 
+// The summary's figures as (name, value) pairs, in the order of summary.csv (NaN where absent).
+using SummaryFields = std::vector<std::pair<std::string, double>>;
+SummaryFields summary_fields(const CaseSummary& c);
+// The shortest decimal that reads back as v (std::to_chars): summaries round-trip exactly.
+std::string shortest_decimal(double v);
+
 // Writes DIR/summary.json, DIR/summary.csv (one row) and DIR/forces_smoothed.h5.
 void write_summary(const std::string& dir, const CaseSummary& c, const CaseSeries& s);
-// One row per case (sweep): DIR/sweep_summary.csv and .json.
-void write_sweep(const std::string& dir, const std::vector<CaseSummary>& cases);
 
 }  // namespace slope

@@ -1,9 +1,12 @@
 // slope_impact: the seed study end to end (docs/slope_impact.md).
 //   slope_impact --case N --out DIR      one Table 2 case (N = 1..8) of data/scenes/slope_impact.toml
 //   slope_impact --sweep --out DIR       all eight (or --cases 2,6), DIR/case_N/ each + the sweep
+//   slope_impact --sweep --realisations 3 --out DIR   an ensemble per case (packing seeds s..s+2),
+//                                        DIR/case_N/rK/, means and standard errors (ensemble.hpp);
+//                                        --resume continues it, keeping the finished realisations
 //   slope_impact --scene FILE --out DIR  any channel scene (e.g. dry granular, pure water)
 // Options change the scene's resolution and effects: --dx, --end, --young-scale, --grain-scale, --fines,
-// --fines-rheology, --fines-interval, --lattice-velocity.
+// --fines-rheology, --fines-interval, --lattice-velocity, --displacement.
 // Bad input exits 2 and writes nothing; a tripped watchdog exits 3; an output error exits 4.
 #include <CLI/CLI.hpp>
 
@@ -12,11 +15,13 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <set>
 #include <sstream>
 
 #include "case_run.hpp"
 #include "case_summary.hpp"
+#include "ensemble.hpp"
 #include "coupling/fines/yield_correlation.hpp"
 #include "dem/packing.hpp"
 #include "io/output_dir.hpp"
@@ -27,7 +32,7 @@ namespace {
 struct Overrides {
   double dx = 0, end = 0, young_scale = 0, grain_scale = 0, lattice_velocity = 0;
   int fines_interval = 0;
-  std::string fines, fines_rheology;
+  std::string fines, fines_rheology, displacement;
 };
 
 // The scene of one case: the Table 2 counts by case number, and the command-line overrides.
@@ -77,11 +82,30 @@ scene::Scene case_scene(scene::Scene s, int case_id, const Overrides& o) {
     if (s.effects.fines != "transport") throw scene::SceneError("--fines-interval: the scene's fines are not \"transport\"");
     s.coupling.transport_interval = o.fines_interval;
   }
+  if (!o.displacement.empty()) {
+    if (!(s.effects.free_surface && s.effects.particles))
+      throw scene::SceneError("--displacement: needs a scene with a free surface and particles");
+    s.coupling.displacement = o.displacement == "on";
+  }
   if (o.lattice_velocity > 0) {
     if (!s.effects.fluid) throw scene::SceneError("--lattice-velocity: the scene has no fluid");
     s.time.lattice_velocity = o.lattice_velocity;
   }
   return s;
+}
+
+// What a resumed sweep must share with the one it continues: the scene, the cases, the realisations
+// and every option but --resume/--force/--no-plots (the command line, in order).
+std::string sweep_settings(const std::string& scene_path, const std::vector<int>& cases, int realisations, int argc, char** argv) {
+  std::string s = "scene " + scene_path + "\ncases";
+  for (int c : cases) s += " " + std::to_string(c);
+  s += "\nrealisations " + std::to_string(realisations) + "\noptions";
+  for (int k = 1; k < argc; ++k) {
+    const std::string a = argv[k];
+    if (a == "--resume" || a == "--force" || a == "--no-plots") continue;
+    s += " " + a;
+  }
+  return s + "\n";
 }
 
 int run_plots(const std::string& dir, bool sweep) {
@@ -96,13 +120,21 @@ int main(int argc, char** argv) {
   CLI::App app{"slope_impact: debris mixture on a 35 degree channel onto a rigid barrier (seed study, Table 2 cases)"};
   std::string scene_path = DEBRIS_SOURCE_DIR "/data/scenes/slope_impact.toml", out, cases_list;
   int case_id = 0;
-  bool sweep = false, force = false, no_plots = false, no_frames = false;
+  bool sweep = false, force = false, no_plots = false, no_frames = false, resume = false;
+  int realisations = 0;  // 0: one run per case in DIR/case_N (no rK level)
   double smoothing = 0.1;
   Overrides ov;
   app.add_option("--scene", scene_path, "scene file (default data/scenes/slope_impact.toml)");
   app.add_option("--case", case_id, "Table 2 case, 1..8")->check(CLI::Range(1, 8));
   app.add_flag("--sweep", sweep, "run the eight cases (or --cases) into DIR/case_N and compare them");
   app.add_option("--cases", cases_list, "cases of the sweep, e.g. 2,6 (default 1,...,8)");
+  app.add_option("--realisations", realisations,
+                 "sweep: runs per case with packing seeds s, s+1, ..., s+N-1 (s the scene's), in DIR/case_N/rK; "
+                 "the sweep summary gives each figure's mean and standard error")
+      ->check(CLI::Range(1, 100));
+  app.add_flag("--resume", resume,
+               "sweep: continue the sweep in DIR, keeping the realisations that finished (their summary.csv); "
+               "starts it when DIR is new or empty");
   app.add_option("--out", out, "output directory (must not exist or be empty, unless --force)")->required();
   app.add_flag("--force", force, "overwrite a non-empty output directory");
   app.add_option("--dx", ov.dx, "lattice spacing [m] (overrides the scene)")->check(CLI::Range(1e-4, 1.0));
@@ -122,12 +154,24 @@ int main(int argc, char** argv) {
   app.add_option("--lattice-velocity", ov.lattice_velocity,
                  "lattice velocity at time.max_velocity, which sets dt (overrides the scene)")
       ->check(CLI::Range(0.01, 0.3));
+  app.add_option("--displacement", ov.displacement,
+                 "on: the particles displace the water (the scene's default); off: the lattice liquid keeps its mass and "
+                 "the particles are porous to the surface (coupling/water_volume.hpp)")
+      ->check(CLI::IsMember({"on", "off"}));
   app.add_option("--smoothing", smoothing, "width of the centred moving average of the forces [s]")->check(CLI::Range(0.0, 10.0));
   app.add_flag("--no-frames", no_frames, "skip particle and OpenVDB frames");
   app.add_flag("--no-plots", no_plots, "skip the PNG plots");
   if (const int rc = apps::parse_command_line(app, argc, argv); rc >= 0) return rc;
   if (sweep && case_id > 0) {
     std::fprintf(stderr, "slope_impact: error: give --case N or --sweep, not both\n");
+    return 2;
+  }
+  if (!sweep && (realisations > 0 || resume)) {
+    std::fprintf(stderr, "slope_impact: error: --realisations and --resume are options of --sweep (one case: --sweep --cases N)\n");
+    return 2;
+  }
+  if (resume && force) {
+    std::fprintf(stderr, "slope_impact: error: give --resume (keep the finished realisations) or --force (start anew), not both\n");
     return 2;
   }
   std::vector<int> cases;
@@ -146,24 +190,64 @@ int main(int argc, char** argv) {
   } else {
     cases = {case_id};  // 0: the scene's own
   }
-  std::vector<scene::Scene> scenes;
+  struct Job {
+    scene::Scene scene;
+    int index;  // realisation 1..N (0: no ensemble level)
+    std::string dir;
+  };
+  std::vector<Job> jobs;
   try {
     const scene::Scene base = scene::load_scene(scene_path);
-    for (int c : cases) scenes.push_back(case_scene(base, c, ov));
-    io::prepare_output_dir(out, force);
+    for (int c : cases)
+      for (int r = 1; r <= std::max(1, realisations); ++r) {
+        Job j{case_scene(base, c, ov), realisations > 0 ? r : 0, out};
+        if (j.index > 0) {
+          if (!j.scene.effects.particles)
+            throw scene::SceneError(scene_path + ": --realisations varies the packing seed; the scene has no particles");
+          j.scene.particles.seed += std::uint64_t(r - 1);
+        }
+        const int id = j.scene.effects.particles && j.scene.particles.packing == "table2" ? j.scene.particles.table2_case : 0;
+        if (sweep) j.dir += "/case_" + std::to_string(id);
+        if (j.index > 0) j.dir += "/r" + std::to_string(r);
+        jobs.push_back(std::move(j));
+      }
+    const bool started = std::filesystem::exists(out) && !std::filesystem::is_empty(out);
+    if (resume && started) {
+      const std::string settings = out + "/sweep_settings.txt";
+      std::ifstream in(settings);
+      std::stringstream ss;
+      ss << in.rdbuf();
+      if (!in)
+        throw io::IoError(settings + ": missing: " + out + " is not empty and holds no sweep to resume (--resume continues a "
+                          "sweep this program started there, or starts one in an empty or new directory)");
+      if (ss.str() != sweep_settings(scene_path, cases, realisations, argc, argv))
+        throw io::IoError(settings + ": the sweep in " + out + " was started with other settings:\n" + ss.str() +
+                          "resume it with those, or start anew with --force");
+    } else {
+      io::prepare_output_dir(out, force);
+    }
+    if (sweep) io::write_text_atomically(out + "/sweep_settings.txt", sweep_settings(scene_path, cases, realisations, argc, argv));
   } catch (const std::exception& e) {
     std::fprintf(stderr, "slope_impact: error: %s\n", e.what());
     return 2;
   }
-  std::vector<slope::CaseSummary> summaries;
-  for (std::size_t k = 0; k < scenes.size(); ++k) {
-    const auto& sc = scenes[k];
+  std::vector<slope::Realisation> runs;
+  for (const auto& job : jobs) {
+    const auto& sc = job.scene;
     const int id = sc.effects.particles && sc.particles.packing == "table2" ? sc.particles.table2_case : 0;
-    const std::string dir = sweep ? out + "/case_" + std::to_string(id) : out;
+    const std::string& dir = job.dir;
     const std::string label = id > 0 ? "case " + std::to_string(id) : sc.name;
+    const unsigned long long seed = sc.effects.particles ? sc.particles.seed : 0;
     double v_table2 = 0.0;
     if (id > 0) v_table2 = dem::table2_case(id).v_fines;
     try {
+      if (resume && std::filesystem::exists(dir + "/summary.csv")) {  // finished before: read back
+        runs.push_back({id, job.index, seed, label, slope::read_summary_csv(dir + "/summary.csv")});
+        std::fprintf(stderr, "slope_impact: %s%s: finished before, kept (%s)\n", label.c_str(),
+                     job.index > 0 ? (", realisation " + std::to_string(job.index)).c_str() : "", dir.c_str());
+        continue;
+      }
+      if (resume) std::filesystem::remove_all(dir);  // an interrupted realisation runs again from the start
       std::filesystem::create_directories(dir);
       const auto series = slope::run_case(sc, dir, {!no_frames, label});
       auto sum = slope::summarize(series, id, v_table2, smoothing);
@@ -174,7 +258,7 @@ int main(int argc, char** argv) {
       }
       slope::write_summary(dir, sum, series);
       io::write_text_atomically(dir + "/scene_used.txt", "scene " + sc.file + ", " + label + "\n");
-      summaries.push_back(sum);
+      runs.push_back({id, job.index, seed, label, slope::summary_fields(sum)});
       std::fprintf(stderr, "slope_impact: %s: F_total max %.4g N (solid %.4g, fluid %.4g), v = %.3g m/s, h = %.3g m, Fr = %.3g, "
                    "alpha = %.3g (Cui %.3g); bulk: v = %.3g m/s, Fr = %.3g, alpha = %.3g (Cui %.3g); %.0f broken; %.0f s\n",
                    label.c_str(), sum.f_total_max, sum.f_solid_max, sum.f_fluid_max, sum.v_front.value_or(0.0), sum.h_gauge,
@@ -195,7 +279,7 @@ int main(int argc, char** argv) {
   }
   if (sweep) {
     try {
-      slope::write_sweep(out, summaries);
+      slope::write_ensemble(out, runs);
     } catch (const std::exception& e) {
       std::fprintf(stderr, "slope_impact: output error: %s\n", e.what());
       return 4;

@@ -2,6 +2,10 @@
 debris_add_test(test_slope_impact SOURCES test_slope_impact.cpp LIBS debris_io TIMEOUT 900)
 target_compile_definitions(test_slope_impact PRIVATE SLOPE_IMPACT_EXE="$<TARGET_FILE:slope_impact>")
 add_dependencies(test_slope_impact slope_impact)
+# The ensemble sweep in miniature (issue 24): two cases, two packings each, statistics, resume, plots.
+debris_add_test(test_slope_sweep SOURCES test_slope_sweep.cpp LIBS debris_io TIMEOUT 600)
+target_compile_definitions(test_slope_sweep PRIVATE SLOPE_IMPACT_EXE="$<TARGET_FILE:slope_impact>")
+add_dependencies(test_slope_sweep slope_impact)
 # The study's trends, outside CTest (hours on 2 cores; docs/testing.md): cases 2 and 6 of the sweep,
 # an ensemble of $SLOPE_TRENDS_REALISATIONS packings each, compared by their means and standard errors.
 #   cmake --build build --target test_slope_trends && ./build/tests/slope/test_slope_trends

@@ -1,0 +1,102 @@
+// The ensemble sweep of slope_impact (apps/slope_impact/ensemble.hpp; issue 24): a miniature of the
+// study, cases 2 and 6 of the default scene with two packings each (coarse grained x4, dx 4 cm,
+// 0.3 s: the machinery, not a result). Checks: one directory per realisation with its own seed;
+// the sweep summary's means and standard errors against the realisations' own figures; the plots;
+// a resume that reruns only the realisation whose summary is missing and reproduces the summary.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "sweep_csv.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+using sweepcsv::Csv;
+using sweepcsv::read_csv;
+using sweepcsv::slurp;
+
+int run(const std::string& args, const fs::path& log) {
+  const int st = std::system((std::string(SLOPE_IMPACT_EXE) + " " + args + " > " + log.string() + " 2>&1").c_str());
+  return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+}
+
+}  // namespace
+
+TEST(SlopeSweep, MiniatureEnsembleStatisticsResumeAndPlots) {
+  const fs::path dir = fs::temp_directory_path() / ("debris_slope_sweep_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  // the default scene, its data paths absolute and its packings cached in the test's directory
+  std::string t = slurp(std::string(DEBRIS_SOURCE_DIR) + "/data/scenes/slope_impact.toml");
+  const std::string seed = "seed = 1\n", mats = "data/materials/table1.toml";
+  ASSERT_NE(t.find(seed), std::string::npos);
+  ASSERT_NE(t.find(mats), std::string::npos);
+  t.replace(t.find(seed), seed.size(), seed + "packing_cache = \"" + (dir / "packings").string() + "\"\n");
+  t.replace(t.find(mats), mats.size(), std::string(DEBRIS_SOURCE_DIR) + "/" + mats);
+  std::ofstream(dir / "scene.toml") << t;
+  const fs::path out = dir / "out";
+  const std::string args = "--scene " + (dir / "scene.toml").string() +
+                           " --sweep --cases 2,6 --realisations 2 --grain-scale 4 --dx 0.04 --end 0.3 --out " + out.string();
+  ASSERT_EQ(run(args, dir / "log"), 0) << slurp(dir / "log");
+
+  const Csv each = read_csv(out / "sweep_realisations.csv"), sum = read_csv(out / "sweep_summary.csv");
+  ASSERT_EQ(each.rows.size(), 4u);
+  ASSERT_EQ(sum.rows.size(), 2u);
+  for (std::size_t r = 0; r < 4; ++r) {  // case 2 r1, r2, case 6 r1, r2 with seeds 1, 2
+    EXPECT_EQ(each.at(r, "case"), r < 2 ? 2.0 : 6.0);
+    EXPECT_EQ(each.at(r, "realisation"), double(r % 2 + 1));
+    EXPECT_EQ(each.at(r, "seed"), double(r % 2 + 1));
+    const fs::path run_dir = out / (r < 2 ? "case_2" : "case_6") / (r % 2 == 0 ? "r1" : "r2");
+    EXPECT_TRUE(fs::exists(run_dir / "series.h5")) << run_dir;
+  }
+  // Two packings are two realisations: somewhere their figures differ.
+  bool differ = false;
+  for (const char* f : {"broken_final", "fines_volume_final_m3", "max_mass_error", "front_max_m"})
+    for (std::size_t c = 0; c < 2; ++c) differ |= each.at(2 * c, f) != each.at(2 * c + 1, f);
+  EXPECT_TRUE(differ) << "the two seeds gave identical runs";
+  // Mean and standard error of two: (a + b) / 2 and |a - b| / 2 (SE = sd / sqrt(2), sd = |a - b| / sqrt(2)).
+  for (std::size_t c = 0; c < 2; ++c) {
+    EXPECT_EQ(sum.at(c, "case"), c == 0 ? 2.0 : 6.0);
+    EXPECT_EQ(sum.at(c, "realisations"), 2.0);
+    for (const char* f : {"broken_final", "particles_initial", "fines_volume_final_m3", "max_mass_error", "front_max_m"}) {
+      const double a = each.at(2 * c, f), b = each.at(2 * c + 1, f);
+      EXPECT_NEAR(sum.at(c, f), 0.5 * (a + b), 1e-9 * (std::fabs(a) + std::fabs(b)) + 1e-300) << f;
+      EXPECT_NEAR(sum.at(c, std::string(f) + "_se"), 0.5 * std::fabs(a - b), 1e-9 * (std::fabs(a) + std::fabs(b)) + 1e-300) << f;
+    }
+  }
+  for (const char* png : {"alpha_froude.png", "mobility.png", "force_time_cases.png", "side_views.png"})
+    EXPECT_GT(fs::exists(out / png) ? fs::file_size(out / png) : 0, 1000u) << png << " missing or empty";
+
+  // Resume: only the realisation without a summary runs again, and the sweep summary is the same
+  // (but for the wall times of the rerun).
+  auto figures = [&] {
+    const Csv s = read_csv(out / "sweep_summary.csv");
+    std::string text;
+    for (const auto& row : s.rows)
+      for (std::size_t k = 0; k < s.names.size(); ++k)
+        if (s.names[k].rfind("wall_time", 0) != 0 && s.names[k].rfind("stage_", 0) != 0) text += s.names[k] + "=" + row[k] + " ";
+    return text;
+  };
+  const std::string before = figures();
+  const auto kept = fs::last_write_time(out / "case_2" / "r1" / "series.h5");
+  fs::remove(out / "case_6" / "r2" / "summary.csv");
+  ASSERT_EQ(run(args + " --resume --no-plots", dir / "log2"), 0) << slurp(dir / "log2");
+  EXPECT_EQ(fs::last_write_time(out / "case_2" / "r1" / "series.h5"), kept) << "a finished realisation ran again";
+  EXPECT_TRUE(fs::exists(out / "case_6" / "r2" / "summary.csv"));
+  EXPECT_EQ(figures(), before);
+  // Other settings are refused, and nothing is changed.
+  EXPECT_EQ(run(args + " --resume --young-scale 0.05", dir / "log3"), 2);
+  EXPECT_NE(slurp(dir / "log3").find("other settings"), std::string::npos) << slurp(dir / "log3");
+  EXPECT_EQ(figures(), before);
+  fs::remove_all(dir);
+}
