@@ -18,11 +18,12 @@ CoupledStepT<Fluid>::CoupledStepT(Fluid& fluid, dem::System& dem, const lbm::Uni
     throw std::invalid_argument("coupling: fines need the fluid's per-cell density and viscosity fields");
   fluid_.attach_coverage(&psm_.coverage());
   choose_substeps();
-  if (p_.displacement) {
-    if constexpr (!kFreeSurface) throw std::invalid_argument("coupling: displacement needs the free surface");
-    psm_.build(dem_.particles());  // the particles present now are in the water (W excludes them)
+  if constexpr (kFreeSurface) {  // the coverage of the start, so that W is the water from the first record on
+    psm_.build(dem_.particles());  // (the particles present now are in the water: W excludes them)
     water0_ = water_volume();
     broken0_ = broken_at_coverage_ = dem_.broken_volume();
+  } else {
+    if (p_.displacement) throw std::invalid_argument("coupling: displacement needs the free surface");
   }
 }
 

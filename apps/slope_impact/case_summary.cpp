@@ -44,9 +44,18 @@ SummaryFields summary_fields(const CaseSummary& c) {
           {"h_gauge_m", c.h_gauge},
           {"bulk_density_kg_m3", c.bulk_density},
           {"Fr", c.froude},
+          {"surge_window_s", c.surge_window},
+          {"surge_time_s", c.surge_t.value_or(nan)},
+          {"surge_force_N", c.surge_f.value_or(nan)},
+          {"surge_solid_N", c.surge_fs.value_or(nan)},
+          {"surge_fluid_N", c.surge_ff.value_or(nan)},
           {"P_max_Pa", c.p_max},
           {"alpha", c.alpha},
           {"alpha_cui_5.3Fr^-1.5", c.alpha_cui},
+          {"alpha_max_load", c.alpha_max_load},
+          {"quasi_static_force_N", c.quasi_static_f},
+          {"quasi_static_solid_N", c.quasi_static_fs},
+          {"quasi_static_fluid_N", c.quasi_static_ff},
           {"t_arrival_gauge_bulk_s", c.t_arrival_gauge_bulk.value_or(nan)},
           {"v_bulk_m_s", c.v_bulk.value_or(nan)},
           {"h_gauge_bulk_m", c.h_gauge_bulk},
@@ -108,8 +117,9 @@ std::string json_object(const CaseSummary& c, const std::string& indent) {
 
 }  // namespace
 
-CaseSummary summarize(const CaseSeries& s, int case_id, double v_table2, double width) {
+CaseSummary summarize(const CaseSeries& s, int case_id, double v_table2, double width, double surge_window) {
   CaseSummary c;
+  c.surge_window = surge_window;
   c.label = s.case_label;
   c.case_id = case_id;
   c.smoothing = width;
@@ -139,20 +149,34 @@ CaseSummary summarize(const CaseSeries& s, int case_id, double v_table2, double 
   c.t_arrival_barrier = analysis::first_crossing(s.t, s.front, s.barrier_x - 0.05);
   c.v_front = analysis::front_velocity(s.t, s.front, s.gauge_x, 0.05);
   if (c.t_arrival_gauge) c.h_gauge = analysis::depth_at_arrival(s.t, s.depth, *c.t_arrival_gauge, 0.1);
-  if (c.v_front && c.h_gauge > 0.0) {
-    const auto ic = analysis::impact_coefficient(c.f_total_max, s.width, c.h_gauge, s.bulk_density, *c.v_front, s.gravity,
-                                                 s.slope_rad);
+  if (c.t_arrival_barrier)
+    if (const auto sp = analysis::surge_peak(s.t, ft, *c.t_arrival_barrier, surge_window)) {
+      c.surge_t = sp->time;
+      c.surge_f = sp->value;
+      c.surge_fs = fs[sp->index];
+      c.surge_ff = ff[sp->index];
+    }
+  if (c.v_front && c.h_gauge > 0.0 && c.surge_f) {
+    const auto ic = analysis::impact_coefficient(*c.surge_f, s.width, c.h_gauge, s.bulk_density, *c.v_front, s.gravity, s.slope_rad);
     c.p_max = ic.p_max;
     c.alpha = ic.alpha;
     c.froude = ic.froude;
     c.alpha_cui = ic.alpha_cui;
+    c.alpha_max_load = analysis::impact_coefficient(c.f_total_max, s.width, c.h_gauge, s.bulk_density, *c.v_front, s.gravity,
+                                                    s.slope_rad).alpha;
   }
+  c.quasi_static_f = analysis::tail_mean(s.t, ft, 0.5).value_or(0.0);
+  c.quasi_static_fs = analysis::tail_mean(s.t, fs, 0.5).value_or(0.0);
+  c.quasi_static_ff = analysis::tail_mean(s.t, ff, 0.5).value_or(0.0);
   // the bulk's front (docs/slope_impact.md: v and h of Eq. 5-6 from the body of the mixture)
   c.t_arrival_gauge_bulk = analysis::first_crossing(s.t, s.front_bulk, s.gauge_x);
   c.v_bulk = analysis::front_velocity(s.t, s.front_bulk, s.gauge_x, 0.05);
   if (c.t_arrival_gauge_bulk) c.h_gauge_bulk = analysis::depth_at_arrival(s.t, s.depth, *c.t_arrival_gauge_bulk, 0.1);
-  if (c.v_bulk && *c.v_bulk > 0.0 && c.h_gauge_bulk > 0.0) {
-    const auto ic = analysis::impact_coefficient(c.f_total_max, s.width, c.h_gauge_bulk, s.bulk_density, *c.v_bulk,
+  // its surge: the largest load within surge_window of the bulk's arrival at the barrier
+  const auto t_bulk_barrier = analysis::first_crossing(s.t, s.front_bulk, s.barrier_x - 0.05);
+  const auto bulk_surge = t_bulk_barrier ? analysis::surge_peak(s.t, ft, *t_bulk_barrier, surge_window) : std::nullopt;
+  if (c.v_bulk && *c.v_bulk > 0.0 && c.h_gauge_bulk > 0.0 && bulk_surge) {
+    const auto ic = analysis::impact_coefficient(bulk_surge->value, s.width, c.h_gauge_bulk, s.bulk_density, *c.v_bulk,
                                                  s.gravity, s.slope_rad);
     c.p_max_bulk = ic.p_max;
     c.alpha_bulk = ic.alpha;

@@ -24,7 +24,14 @@ struct CaseSummary {
   std::optional<double> v_front;                          // m/s at the gauge
   double h_gauge = 0;                                     // m, at arrival
   double bulk_density = 0;                                // kg/m^3
+  // Eq. 5-6 from one event, the front's impact: P_max from the surge, the largest smoothed total
+  // force within `surge_window` s of the front's arrival at the barrier (analysis::surge_peak)
+  double surge_window = 0.5;
+  std::optional<double> surge_t, surge_f, surge_fs, surge_ff;  // s, N (total, solid, fluid at the surge)
   double p_max = 0, alpha = 0, froude = 0, alpha_cui = 0;
+  double alpha_max_load = 0;                              // Eq. 5 with the run's largest load instead
+  // the deposit's load: the smoothed forces averaged over the last 0.5 s of the run
+  double quasi_static_f = 0, quasi_static_fs = 0, quasi_static_ff = 0;  // N
   // The same from the bulk's front (90th percentile of particle x) instead of the first arrivals
   std::optional<double> t_arrival_gauge_bulk, v_bulk;     // s, m/s
   double h_gauge_bulk = 0, p_max_bulk = 0, alpha_bulk = 0, froude_bulk = 0, alpha_cui_bulk = 0;
@@ -40,7 +47,8 @@ struct CaseSummary {
   double stage_coverage = 0, stage_fluid = 0, stage_forces = 0, stage_dem = 0, stage_fines = 0;
 };
 
-CaseSummary summarize(const CaseSeries& s, int case_id, double v_fines_table2, double smoothing_width);
+CaseSummary summarize(const CaseSeries& s, int case_id, double v_fines_table2, double smoothing_width,
+                      double surge_window = 0.5);
 
 // The summary's figures as (name, value) pairs, in the order of summary.csv (NaN where absent).
 using SummaryFields = std::vector<std::pair<std::string, double>>;

@@ -122,7 +122,7 @@ int main(int argc, char** argv) {
   int case_id = 0;
   bool sweep = false, force = false, no_plots = false, no_frames = false, resume = false;
   int realisations = 0;  // 0: one run per case in DIR/case_N (no rK level)
-  double smoothing = 0.1;
+  double smoothing = 0.1, surge_window = 0.5;
   Overrides ov;
   app.add_option("--scene", scene_path, "scene file (default data/scenes/slope_impact.toml)");
   app.add_option("--case", case_id, "Table 2 case, 1..8")->check(CLI::Range(1, 8));
@@ -159,6 +159,10 @@ int main(int argc, char** argv) {
                  "the particles are porous to the surface (coupling/water_volume.hpp)")
       ->check(CLI::IsMember({"on", "off"}));
   app.add_option("--smoothing", smoothing, "width of the centred moving average of the forces [s]")->check(CLI::Range(0.0, 10.0));
+  app.add_option("--surge-window", surge_window,
+                 "the front's surge: the largest load within this many seconds of its arrival at the barrier, the P_max "
+                 "of Eq. 5 (default 0.5)")
+      ->check(CLI::Range(0.01, 100.0));
   app.add_flag("--no-frames", no_frames, "skip particle and OpenVDB frames");
   app.add_flag("--no-plots", no_plots, "skip the PNG plots");
   if (const int rc = apps::parse_command_line(app, argc, argv); rc >= 0) return rc;
@@ -250,7 +254,7 @@ int main(int argc, char** argv) {
       if (resume) std::filesystem::remove_all(dir);  // an interrupted realisation runs again from the start
       std::filesystem::create_directories(dir);
       const auto series = slope::run_case(sc, dir, {!no_frames, label});
-      auto sum = slope::summarize(series, id, v_table2, smoothing);
+      auto sum = slope::summarize(series, id, v_table2, smoothing, surge_window);
       sum.dx = sc.effects.fluid ? sc.domain.dx : 0.0;
       if (sc.effects.particles) {
         sum.young_scale = sc.particles.young_scale;
@@ -259,9 +263,11 @@ int main(int argc, char** argv) {
       slope::write_summary(dir, sum, series);
       io::write_text_atomically(dir + "/scene_used.txt", "scene " + sc.file + ", " + label + "\n");
       runs.push_back({id, job.index, seed, label, slope::summary_fields(sum)});
-      std::fprintf(stderr, "slope_impact: %s: F_total max %.4g N (solid %.4g, fluid %.4g), v = %.3g m/s, h = %.3g m, Fr = %.3g, "
+      std::fprintf(stderr, "slope_impact: %s: F_total max %.4g N (solid %.4g, fluid %.4g); surge %.4g N at %.3g s, deposit %.4g N "
+                   "(fluid %.4g); v = %.3g m/s, h = %.3g m, Fr = %.3g, "
                    "alpha = %.3g (Cui %.3g); bulk: v = %.3g m/s, Fr = %.3g, alpha = %.3g (Cui %.3g); %.0f broken; %.0f s\n",
-                   label.c_str(), sum.f_total_max, sum.f_solid_max, sum.f_fluid_max, sum.v_front.value_or(0.0), sum.h_gauge,
+                   label.c_str(), sum.f_total_max, sum.f_solid_max, sum.f_fluid_max, sum.surge_f.value_or(0.0),
+                   sum.surge_t.value_or(0.0), sum.quasi_static_f, sum.quasi_static_ff, sum.v_front.value_or(0.0), sum.h_gauge,
                    sum.froude, sum.alpha, sum.alpha_cui, sum.v_bulk.value_or(0.0), sum.froude_bulk, sum.alpha_bulk,
                    sum.alpha_cui_bulk, sum.broken_final, sum.wall_time);
       if (!no_plots && run_plots(dir, false) != 0) std::fprintf(stderr, "slope_impact: plotting failed (outputs are complete)\n");

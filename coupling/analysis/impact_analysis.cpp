@@ -83,6 +83,23 @@ double depth_at_arrival(const std::vector<double>& t, const std::vector<double>&
   return s / n;
 }
 
+std::optional<Peak> surge_peak(const std::vector<double>& t, const std::vector<double>& y, double t_arrival, double window) {
+  std::optional<Peak> best;
+  for (std::size_t i = 0; i < t.size() && i < y.size(); ++i)
+    if (t[i] >= t_arrival && t[i] <= t_arrival + window && (!best || y[i] > best->value)) best = Peak{i, t[i], y[i]};
+  return best;
+}
+
+std::optional<double> tail_mean(const std::vector<double>& t, const std::vector<double>& y, double tail) {
+  if (t.empty()) return std::nullopt;
+  double s = 0;
+  int n = 0;
+  for (std::size_t i = 0; i < t.size() && i < y.size(); ++i)
+    if (t[i] >= t.back() - tail) { s += y[i]; ++n; }
+  if (n == 0) return std::nullopt;
+  return s / n;
+}
+
 ImpactCoefficient impact_coefficient(double f_total_max, double w, double h, double rho, double v, double g, double theta) {
   if (!(w > 0 && h > 0 && rho > 0 && v > 0 && g > 0))
     throw std::invalid_argument("impact_coefficient: width, depth, density, velocity and gravity must be positive");

@@ -44,6 +44,16 @@ std::optional<double> front_velocity(const std::vector<double>& t, const std::ve
 // Flow depth at a gauge at arrival: the mean depth over [t_arrival, t_arrival + window].
 double depth_at_arrival(const std::vector<double>& t, const std::vector<double>& depth, double t_arrival, double window);
 
+// The surge and the deposit (issue 24, cause 5). The front's impact and the load of the deposit
+// that builds up behind the barrier are different events. Eq. 5-6 take v and h from the front, so
+// they take P_max from the load the front brings:
+//   surge: the largest y within [t_arrival, t_arrival + window] (the front's passage at the barrier);
+//   quasi-static: the mean of y over the last `tail` seconds of the run (the deposit's load, once the
+//   flow behind the barrier has come to rest; the caller reports whether it has).
+// Empty when the window or the tail holds no sample.
+std::optional<Peak> surge_peak(const std::vector<double>& t, const std::vector<double>& y, double t_arrival, double window);
+std::optional<double> tail_mean(const std::vector<double>& t, const std::vector<double>& y, double tail);
+
 struct ImpactCoefficient {
   double p_max = 0;   // Pa
   double alpha = 0;   // -

@@ -1,6 +1,7 @@
 // The impact analysis (DESIGN section 10) on synthetic series with known answers.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -84,4 +85,30 @@ TEST(Analysis, ImpactCoefficientAndFroude) {
   EXPECT_NEAR(c.froude, 3.0 / std::sqrt(9.81 * 0.1 * std::cos(th)), 1e-12);
   EXPECT_NEAR(c.alpha_cui, 5.3 * std::pow(c.froude, -1.5), 1e-12);
   EXPECT_THROW(impact_coefficient(1.0, 0.4, 0.0, 1.0, 1.0, 9.81, th), std::invalid_argument);
+}
+
+// A surge then a deposit (issue 24, cause 5): the front brings a Gaussian pulse of 300 N at 1.2 s;
+// behind it a deposit load ramps from 0 at 1.5 s to 500 N at 4 s and holds it to 6 s (larger
+// than the surge, as the ponds of the slope runs). The surge peak within 0.5 s of the arrival at
+// 1.1 s is the pulse, not the deposit; the quasi-static load is the plateau; a window that
+// starts after the last sample is empty.
+TEST(Analysis, SurgeAndQuasiStaticLoadAreSeparateEvents) {
+  const double dt = 1e-3;
+  const auto t = times(6001, dt);
+  std::vector<double> f(t.size());
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    const double pulse = 300.0 * std::exp(-0.5 * std::pow((t[i] - 1.2) / 0.05, 2));
+    const double deposit = t[i] < 1.5 ? 0.0 : (t[i] < 4.0 ? 500.0 * (t[i] - 1.5) / 2.5 : 500.0);
+    f[i] = pulse + deposit;
+  }
+  const auto s = surge_peak(t, f, 1.1, 0.5);
+  ASSERT_TRUE(s.has_value());
+  EXPECT_NEAR(s->time, 1.2, dt);
+  EXPECT_NEAR(s->value, 300.0, 1e-6);
+  const auto q = tail_mean(t, f, 0.5);
+  ASSERT_TRUE(q.has_value());
+  EXPECT_NEAR(*q, 500.0, 1e-9);
+  EXPECT_GT(*std::max_element(f.begin(), f.end()), s->value);  // the run's maximum is the deposit's
+  EXPECT_FALSE(surge_peak(t, f, 7.0, 0.5).has_value());
+  EXPECT_FALSE(tail_mean({}, {}, 0.5).has_value());
 }
