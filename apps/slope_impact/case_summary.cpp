@@ -134,10 +134,19 @@ CaseSummary summarize(const CaseSeries& s, int case_id, double v_table2, double 
   c.stage_fines = s.stages.fines;
   if (s.t.size() < 3) return c;
   const double dt = s.t[1] - s.t[0];
-  const auto ft = analysis::moving_average(s.f_total, dt, width);
-  const auto fs = analysis::moving_average(s.f_solid, dt, width);
-  const auto ff = analysis::moving_average(s.f_fluid, dt, width);
-  const auto pk = analysis::impact_peaks(s.t, ft);
+  // The moving average is whole only where its window fits in the run: peaks, maxima, the surge and
+  // the deposit load are taken there. Near the ends the window shrinks to the raw samples, whose
+  // noise made end spikes the run's maxima (2 cm ensembles, session 13).
+  auto [lo, hi] = analysis::whole_window_range(s.t, width);
+  if (hi < lo + 3) { lo = 0; hi = s.t.size(); }  // too short to trim: every sample
+  auto inner = [&](const std::vector<double>& y) {
+    return std::vector<double>(y.begin() + std::ptrdiff_t(lo), y.begin() + std::ptrdiff_t(hi));
+  };
+  const auto tf = inner(s.t);
+  const auto ft = inner(analysis::moving_average(s.f_total, dt, width));
+  const auto fs = inner(analysis::moving_average(s.f_solid, dt, width));
+  const auto ff = inner(analysis::moving_average(s.f_fluid, dt, width));
+  const auto pk = analysis::impact_peaks(tf, ft);
   c.a_t = pk.A.time; c.a_f = pk.A.value;
   c.b_t = pk.B.time; c.b_f = pk.B.value;
   if (pk.C) { c.c_t = pk.C->time; c.c_f = pk.C->value; }
@@ -150,7 +159,7 @@ CaseSummary summarize(const CaseSeries& s, int case_id, double v_table2, double 
   c.v_front = analysis::front_velocity(s.t, s.front, s.gauge_x, 0.05);
   if (c.t_arrival_gauge) c.h_gauge = analysis::depth_at_arrival(s.t, s.depth, *c.t_arrival_gauge, 0.1);
   if (c.t_arrival_barrier)
-    if (const auto sp = analysis::surge_peak(s.t, ft, *c.t_arrival_barrier, surge_window)) {
+    if (const auto sp = analysis::surge_peak(tf, ft, *c.t_arrival_barrier, surge_window)) {
       c.surge_t = sp->time;
       c.surge_f = sp->value;
       c.surge_fs = fs[sp->index];
@@ -165,16 +174,16 @@ CaseSummary summarize(const CaseSeries& s, int case_id, double v_table2, double 
     c.alpha_max_load = analysis::impact_coefficient(c.f_total_max, s.width, c.h_gauge, s.bulk_density, *c.v_front, s.gravity,
                                                     s.slope_rad).alpha;
   }
-  c.quasi_static_f = analysis::tail_mean(s.t, ft, 0.5).value_or(0.0);
-  c.quasi_static_fs = analysis::tail_mean(s.t, fs, 0.5).value_or(0.0);
-  c.quasi_static_ff = analysis::tail_mean(s.t, ff, 0.5).value_or(0.0);
+  c.quasi_static_f = analysis::tail_mean(tf, ft, 0.5).value_or(0.0);
+  c.quasi_static_fs = analysis::tail_mean(tf, fs, 0.5).value_or(0.0);
+  c.quasi_static_ff = analysis::tail_mean(tf, ff, 0.5).value_or(0.0);
   // the bulk's front (docs/slope_impact.md: v and h of Eq. 5-6 from the body of the mixture)
   c.t_arrival_gauge_bulk = analysis::first_crossing(s.t, s.front_bulk, s.gauge_x);
   c.v_bulk = analysis::front_velocity(s.t, s.front_bulk, s.gauge_x, 0.05);
   if (c.t_arrival_gauge_bulk) c.h_gauge_bulk = analysis::depth_at_arrival(s.t, s.depth, *c.t_arrival_gauge_bulk, 0.1);
   // its surge: the largest load within surge_window of the bulk's arrival at the barrier
   const auto t_bulk_barrier = analysis::first_crossing(s.t, s.front_bulk, s.barrier_x - 0.05);
-  const auto bulk_surge = t_bulk_barrier ? analysis::surge_peak(s.t, ft, *t_bulk_barrier, surge_window) : std::nullopt;
+  const auto bulk_surge = t_bulk_barrier ? analysis::surge_peak(tf, ft, *t_bulk_barrier, surge_window) : std::nullopt;
   if (c.v_bulk && *c.v_bulk > 0.0 && c.h_gauge_bulk > 0.0 && bulk_surge) {
     const auto ic = analysis::impact_coefficient(bulk_surge->value, s.width, c.h_gauge_bulk, s.bulk_density, *c.v_bulk,
                                                  s.gravity, s.slope_rad);

@@ -83,6 +83,15 @@ double depth_at_arrival(const std::vector<double>& t, const std::vector<double>&
   return s / n;
 }
 
+std::pair<std::size_t, std::size_t> whole_window_range(const std::vector<double>& t, double width) {
+  std::size_t lo = 0, hi = t.size();
+  if (t.empty()) return {0, 0};
+  while (lo < t.size() && t[lo] < t.front() + 0.5 * width - 1e-12) ++lo;
+  while (hi > lo && t[hi - 1] > t.back() - 0.5 * width + 1e-12) --hi;
+  if (hi <= lo) return {0, t.size()};
+  return {lo, hi};
+}
+
 std::optional<Peak> surge_peak(const std::vector<double>& t, const std::vector<double>& y, double t_arrival, double window) {
   std::optional<Peak> best;
   for (std::size_t i = 0; i < t.size() && i < y.size(); ++i)

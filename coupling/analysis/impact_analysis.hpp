@@ -6,6 +6,7 @@
 // Plain functions of sampled series; no physics state, no I/O.
 #include <cstddef>
 #include <optional>
+#include <utility>
 #include <vector>
 
 namespace analysis {
@@ -13,6 +14,11 @@ namespace analysis {
 // Centred moving average over `width` seconds of a uniformly sampled series (sample spacing dt).
 // The window shrinks symmetrically at the ends, so a constant stays constant and the length is kept.
 std::vector<double> moving_average(const std::vector<double>& y, double dt, double width);
+
+// The samples [first, last) at which a centred moving average of `width` seconds is whole: its
+// window fits in the series. Near the ends the window shrinks to the raw samples, so peaks and
+// maxima are taken over this range only. All samples when the series is shorter than the window.
+std::pair<std::size_t, std::size_t> whole_window_range(const std::vector<double>& t, double width);
 
 struct Peak {
   std::size_t index = 0;

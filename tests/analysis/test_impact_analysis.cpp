@@ -112,3 +112,23 @@ TEST(Analysis, SurgeAndQuasiStaticLoadAreSeparateEvents) {
   EXPECT_FALSE(surge_peak(t, f, 7.0, 0.5).has_value());
   EXPECT_FALSE(tail_mean({}, {}, 0.5).has_value());
 }
+
+// The moving average is whole only where its window fits: over 0..1 s sampled every 0.01 s with a
+// 0.1 s window, the samples from 0.05 to 0.95 s. A spike in the last raw sample survives whole in
+// the shrunk end window (the end spikes of the slope runs' smoothed forces); within the range it is
+// averaged over a whole window.
+TEST(Analysis, WholeWindowRangeExcludesTheShrunkEnds) {
+  const auto t = times(101, 0.01);
+  const auto [lo, hi] = whole_window_range(t, 0.1);
+  EXPECT_EQ(lo, 5u);
+  EXPECT_EQ(hi, 96u);
+  std::vector<double> y(t.size(), 1.0);
+  y.back() = 50.0;
+  const auto s = moving_average(y, 0.01, 0.1);
+  EXPECT_NEAR(s.back(), 50.0, 1e-12);  // the window shrinks to the raw end sample
+  // within the range the spike is averaged over a whole window of 11 samples
+  EXPECT_NEAR(*std::max_element(s.begin() + std::ptrdiff_t(lo), s.begin() + std::ptrdiff_t(hi)), 60.0 / 11.0, 1e-12);
+  const auto all = whole_window_range(times(5, 0.01), 1.0);  // shorter than the window
+  EXPECT_EQ(all.first, 0u);
+  EXPECT_EQ(all.second, 5u);
+}
