@@ -64,6 +64,7 @@ SummaryFields summary_fields(const CaseSummary& c) {
           {"alpha_bulk", c.alpha_bulk},
           {"alpha_cui_bulk", c.alpha_cui_bulk},
           {"front_max_m", c.front_max},
+          {"front_bulk_final_m", c.front_bulk_final},
           {"dx_m", c.dx},
           {"young_scale", c.young_scale},
           {"grain_scale", c.grain_scale},
@@ -193,6 +194,7 @@ CaseSummary summarize(const CaseSeries& s, int case_id, double v_table2, double 
     c.alpha_cui_bulk = ic.alpha_cui;
   }
   c.front_max = max_of(s.front);
+  c.front_bulk_final = s.front_bulk.empty() ? 0.0 : s.front_bulk.back();
   c.particles_initial = s.particles.front();
   c.broken_final = s.broken.back();
   c.fines_volume_final = s.fines_volume.back();

@@ -36,6 +36,7 @@ struct CaseSummary {
   std::optional<double> t_arrival_gauge_bulk, v_bulk;     // s, m/s
   double h_gauge_bulk = 0, p_max_bulk = 0, alpha_bulk = 0, froude_bulk = 0, alpha_cui_bulk = 0;
   double front_max = 0;                                   // m (runout; the barrier stops it)
+  double front_bulk_final = 0;                            // m, the bulk's front at the end (mobility)
   double broken_final = 0, particles_initial = 0;
   double fines_volume_final = 0, fines_mean_v_final = 0;  // m^3, - (in the cells holding fines)
   double v_fines_global = 0;                              // V_fines / (V_fines + V_water)

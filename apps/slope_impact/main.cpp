@@ -7,7 +7,8 @@
 //   slope_impact --scene FILE --out DIR  any channel scene (e.g. dry granular, pure water)
 // Options change the scene's resolution and effects: --dx, --end, --young-scale, --grain-scale, --fines,
 // --fines-rheology, --fines-interval, --lattice-velocity, --displacement.
-// Bad input exits 2 and writes nothing; a tripped watchdog exits 3; an output error exits 4.
+// Bad input exits 2 and writes nothing; a tripped watchdog exits 3 (a sweep goes on without that
+// realisation, names it in its stopped.txt and exits 3 at the end); an output error exits 4.
 #include <CLI/CLI.hpp>
 
 #include "apps/cli_parse.hpp"
@@ -236,6 +237,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   std::vector<slope::Realisation> runs;
+  std::vector<std::string> stopped;  // realisations a watchdog stopped (sweeps go on without them)
   for (const auto& job : jobs) {
     const auto& sc = job.scene;
     const int id = sc.effects.particles && sc.particles.packing == "table2" ? sc.particles.table2_case : 0;
@@ -273,7 +275,11 @@ int main(int argc, char** argv) {
       if (!no_plots && run_plots(dir, false) != 0) std::fprintf(stderr, "slope_impact: plotting failed (outputs are complete)\n");
     } catch (const coupling::WatchdogError& e) {
       std::fprintf(stderr, "slope_impact: %s stopped: %s\n", label.c_str(), e.what());
-      return 3;
+      if (!sweep) return 3;
+      // A sweep goes on: the realisation is left out of the ensemble, named in DIR/.../stopped.txt and
+      // in the exit code (3); --resume runs it again.
+      io::write_text_atomically(dir + "/stopped.txt", std::string(e.what()) + "\n");
+      stopped.push_back(dir);
     } catch (const io::IoError& e) {
       std::fprintf(stderr, "slope_impact: output error: %s\n", e.what());
       std::fflush(stderr);
@@ -293,5 +299,11 @@ int main(int argc, char** argv) {
     if (!no_plots && run_plots(out, true) != 0) std::fprintf(stderr, "slope_impact: plotting failed (outputs are complete)\n");
   }
   std::fprintf(stderr, "slope_impact: outputs in %s\n", out.c_str());
+  if (!stopped.empty()) {
+    std::fprintf(stderr, "slope_impact: %zu realisation(s) stopped by a watchdog and left out of the sweep summary:\n",
+                 stopped.size());
+    for (const auto& d : stopped) std::fprintf(stderr, "  %s (stopped.txt)\n", d.c_str());
+    return 3;
+  }
   return 0;
 }

@@ -5,7 +5,7 @@
                                       side_view.png (Fig. 3, particles at t = 4 s or the last frame),
                                       front_depth.png (front, depth at the gauge, breakage)
   plot_slope_impact.py DIR --sweep    alpha_froude.png (Fig. 5 over Cui et al. 2015), mobility.png
-                                      (front velocity, runout, peak forces against fines), side_views.png
+                                      (front velocity, bulk front, peak forces against fines), side_views.png
                                       (Fig. 3, t = 4 s) and force_time_cases.png (Fig. 4, cases 2 and 6),
                                       each as the ensemble mean +- standard error (sweep_summary.json)
 """
@@ -155,8 +155,12 @@ def sweep_plots(d):
     fig, axs = plt.subplots(1, 3, figsize=(12, 3.8))
     axs[0].errorbar(vf, col("v_front_m_s"), yerr=err("v_front_m_s"), fmt="ko-", capsize=3)
     axs[0].set_ylabel("front velocity at the gauge [m/s]")
-    axs[1].errorbar(vf, col("front_max_m"), yerr=err("front_max_m"), fmt="ko-", capsize=3)
-    axs[1].set_ylabel("runout: farthest front [m]")
+    if "front_bulk_final_m" in rows[0]:  # the barrier stops the first arrivals: the bulk's front measures mobility
+        axs[1].errorbar(vf, col("front_bulk_final_m"), yerr=err("front_bulk_final_m"), fmt="ko-", capsize=3)
+        axs[1].set_ylabel("bulk front at the end (90% of grains behind) [m]")
+    else:
+        axs[1].errorbar(vf, col("front_max_m"), yerr=err("front_max_m"), fmt="ko-", capsize=3)
+        axs[1].set_ylabel("runout: farthest front [m]")
     for name, fmt, c, lab in (("F_total_max_N", "o-", "k", "total"), ("F_solid_max_N", "s-", "tab:brown", "solid"),
                               ("F_fluid_max_N", "^--", "tab:blue", "fluid")):
         axs[2].errorbar(vf, col(name) / 1e3, yerr=err(name) / 1e3, fmt=fmt, color=c, capsize=3, label=lab)
