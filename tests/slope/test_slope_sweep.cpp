@@ -100,3 +100,28 @@ TEST(SlopeSweep, MiniatureEnsembleStatisticsResumeAndPlots) {
   EXPECT_EQ(figures(), before);
   fs::remove_all(dir);
 }
+
+// A realisation a watchdog stops does not stop the sweep: far too soft grains (Young x 1e-6) overlap
+// beyond the watchdog's 25% of r under the released column; every realisation is tried, each is
+// named in its stopped.txt and the exit code is 3.
+TEST(SlopeSweep, ARealisationAWatchdogStopsIsLeftOutAndNamed) {
+  const fs::path dir = fs::temp_directory_path() / ("debris_slope_sweep_stop_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  std::string t = slurp(std::string(DEBRIS_SOURCE_DIR) + "/data/scenes/slope_impact.toml");
+  const std::string seed = "seed = 1\n", mats = "data/materials/table1.toml";
+  t.replace(t.find(seed), seed.size(), seed + "packing_cache = \"" + (dir / "packings").string() + "\"\n");
+  t.replace(t.find(mats), mats.size(), std::string(DEBRIS_SOURCE_DIR) + "/" + mats);
+  std::ofstream(dir / "scene.toml") << t;
+  const fs::path out = dir / "out";
+  const std::string args = "--scene " + (dir / "scene.toml").string() +
+                           " --sweep --cases 6 --realisations 2 --grain-scale 4 --dx 0.04 --end 0.3 --young-scale 1e-6 --no-plots "
+                           "--no-frames --out " + out.string();
+  EXPECT_EQ(run(args, dir / "log"), 3) << slurp(dir / "log");
+  for (const char* r : {"r1", "r2"}) {
+    EXPECT_TRUE(fs::exists(out / "case_6" / r / "stopped.txt")) << r;
+    EXPECT_NE(slurp(dir / "log").find((out / "case_6" / r).string()), std::string::npos) << "the log must name " << r;
+  }
+  EXPECT_NE(slurp(dir / "log").find("left out of the sweep summary"), std::string::npos) << slurp(dir / "log");
+  fs::remove_all(dir);
+}
