@@ -30,20 +30,26 @@ int run(const std::string& args, const fs::path& log) {
   return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
 }
 
-}  // namespace
-
-TEST(SlopeSweep, MiniatureEnsembleStatisticsResumeAndPlots) {
-  const fs::path dir = fs::temp_directory_path() / ("debris_slope_sweep_" + std::to_string(::getpid()));
+// A fresh directory holding scene.toml: the default scene, its data paths absolute and its
+// packings cached in the directory (never in the source tree).
+fs::path scene_dir(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("debris_slope_" + name + "_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
-  // the default scene, its data paths absolute and its packings cached in the test's directory
   std::string t = slurp(std::string(DEBRIS_SOURCE_DIR) + "/data/scenes/slope_impact.toml");
   const std::string seed = "seed = 1\n", mats = "data/materials/table1.toml";
-  ASSERT_NE(t.find(seed), std::string::npos);
-  ASSERT_NE(t.find(mats), std::string::npos);
+  EXPECT_NE(t.find(seed), std::string::npos);
+  EXPECT_NE(t.find(mats), std::string::npos);
   t.replace(t.find(seed), seed.size(), seed + "packing_cache = \"" + (dir / "packings").string() + "\"\n");
   t.replace(t.find(mats), mats.size(), std::string(DEBRIS_SOURCE_DIR) + "/" + mats);
   std::ofstream(dir / "scene.toml") << t;
+  return dir;
+}
+
+}  // namespace
+
+TEST(SlopeSweep, MiniatureEnsembleStatisticsResumeAndPlots) {
+  const fs::path dir = scene_dir("sweep");
   const fs::path out = dir / "out";
   const std::string args = "--scene " + (dir / "scene.toml").string() +
                            " --sweep --cases 2,6 --realisations 2 --grain-scale 4 --dx 0.04 --end 0.3 --out " + out.string();
@@ -105,14 +111,7 @@ TEST(SlopeSweep, MiniatureEnsembleStatisticsResumeAndPlots) {
 // beyond the watchdog's 25% of r under the released column; every realisation is tried, each is
 // named in its stopped.txt and the exit code is 3.
 TEST(SlopeSweep, ARealisationAWatchdogStopsIsLeftOutAndNamed) {
-  const fs::path dir = fs::temp_directory_path() / ("debris_slope_sweep_stop_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  std::string t = slurp(std::string(DEBRIS_SOURCE_DIR) + "/data/scenes/slope_impact.toml");
-  const std::string seed = "seed = 1\n", mats = "data/materials/table1.toml";
-  t.replace(t.find(seed), seed.size(), seed + "packing_cache = \"" + (dir / "packings").string() + "\"\n");
-  t.replace(t.find(mats), mats.size(), std::string(DEBRIS_SOURCE_DIR) + "/" + mats);
-  std::ofstream(dir / "scene.toml") << t;
+  const fs::path dir = scene_dir("sweep_stop");
   const fs::path out = dir / "out";
   const std::string args = "--scene " + (dir / "scene.toml").string() +
                            " --sweep --cases 6 --realisations 2 --grain-scale 4 --dx 0.04 --end 0.3 --young-scale 1e-6 --no-plots "
