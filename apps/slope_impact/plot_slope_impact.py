@@ -32,7 +32,8 @@ def case_plots(d):
     s = json.load(open(os.path.join(d, "summary.json")))
     raw = read(os.path.join(d, "series.h5"), ["time", "force_total", "force_solid", "force_fluid", "front", "front_bulk", "depth_gauge",
                                               "depth_liquid_gauge", "depth_granular_gauge", "broken", "particles"])
-    sm = read(os.path.join(d, "forces_smoothed.h5"), ["time", "force_total", "force_solid", "force_fluid"])
+    sm = whole_windows(read(os.path.join(d, "forces_smoothed.h5"), ["time", "force_total", "force_solid", "force_fluid"]),
+                       s["smoothing_s"])
     t = sm["time"]
     fig, ax = plt.subplots(figsize=(7, 4.2))
     ax.plot(raw["time"], raw["force_total"] / 1e3, color="0.85", lw=0.6, label="total (raw)")
@@ -83,6 +84,16 @@ def case_plots(d):
         fig.tight_layout()
         fig.savefig(os.path.join(d, "side_view.png"), dpi=130)
         plt.close(fig)
+
+
+def whole_windows(sm, width):
+    """The smoothed series where the moving average's window is whole (as the summary's peaks; near the
+    ends the window shrinks to the raw samples)."""
+    t = sm["time"]
+    keep = (t >= t[0] + 0.5 * width - 1e-12) & (t <= t[-1] - 0.5 * width + 1e-12)
+    if keep.sum() < 3:
+        return sm
+    return {k: v[keep] for k, v in sm.items()}
 
 
 def frame_near(d, t):
@@ -195,7 +206,8 @@ def sweep_plots(d):
     cases = [c for c in (2, 6) if any(r["case"] == c for r in rows)] or [rows[0]["case"]]
     fig, axs = plt.subplots(1, len(cases), figsize=(6.5 * len(cases), 4), squeeze=False)
     for a, c in zip(axs.flat, cases):
-        runs = [read(os.path.join(p, "forces_smoothed.h5"), ["time", "force_total", "force_solid", "force_fluid"])
+        width = rows[0].get("smoothing_s") or 0.0
+        runs = [whole_windows(read(os.path.join(p, "forces_smoothed.h5"), ["time", "force_total", "force_solid", "force_fluid"]), width)
                 for p in realisation_dirs(d, c) if os.path.isfile(os.path.join(p, "forces_smoothed.h5"))]
         if not runs:
             continue
