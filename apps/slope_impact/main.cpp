@@ -199,6 +199,7 @@ int main(int argc, char** argv) {
     scene::Scene scene;
     int index;  // realisation 1..N (0: no ensemble level)
     std::string dir;
+    int id = 0;  // Table 2 case (0: the scene's own)
   };
   std::vector<Job> jobs;
   try {
@@ -211,8 +212,8 @@ int main(int argc, char** argv) {
             throw scene::SceneError(scene_path + ": --realisations varies the packing seed; the scene has no particles");
           j.scene.particles.seed += std::uint64_t(r - 1);
         }
-        const int id = j.scene.effects.particles && j.scene.particles.packing == "table2" ? j.scene.particles.table2_case : 0;
-        if (sweep) j.dir += "/case_" + std::to_string(id);
+        j.id = j.scene.effects.particles && j.scene.particles.packing == "table2" ? j.scene.particles.table2_case : 0;
+        if (sweep) j.dir += "/case_" + std::to_string(j.id);
         if (j.index > 0) j.dir += "/r" + std::to_string(r);
         jobs.push_back(std::move(j));
       }
@@ -240,7 +241,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> stopped;  // realisations a watchdog stopped (sweeps go on without them)
   for (const auto& job : jobs) {
     const auto& sc = job.scene;
-    const int id = sc.effects.particles && sc.particles.packing == "table2" ? sc.particles.table2_case : 0;
+    const int id = job.id;
     const std::string& dir = job.dir;
     const std::string label = id > 0 ? "case " + std::to_string(id) : sc.name;
     const unsigned long long seed = sc.effects.particles ? sc.particles.seed : 0;

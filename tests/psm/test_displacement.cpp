@@ -64,7 +64,8 @@ struct Lowered {
   double surface_rise = 0, back_out = 0, worst_water = 0;
 };
 
-Lowered lower_and_lift(bool displacement, double d = 8.0, int n = 16, double tau = 0.6, int settle = 4000, double speed = 0.005) {
+Lowered lower_and_lift(bool displacement, bool lift, double d = 8.0, int n = 16, double tau = 0.6, int settle = 4000,
+                       double speed = 0.005) {
   Tank t(n, n, 44, 20, tau);
   auto dem = dem_system(2500.0, {0, 0, 0});
   const double xc = 0.5 * n + 0.5, yc = 0.5 * n + 0.5;
@@ -98,14 +99,17 @@ Lowered lower_and_lift(bool displacement, double d = 8.0, int n = 16, double tau
   };
   move(10.0, speed);  // fully submerged: top at 15, surface near 21
   const double h1 = t.far_level(xc, yc, 0.9 * d);
-  move(34.0, speed);  // out again: bottom at 29
-  const double h2 = t.far_level(xc, yc, 0.9 * d);
+  double h2 = h0;
+  if (lift) {
+    move(34.0, speed);  // out again: bottom at 29
+    h2 = t.far_level(xc, yc, 0.9 * d);
+  }
   const double V = pi / 6.0 * d * d * d, A = double(t.nx * t.ny);
   r.surface_rise = (h1 - h0) / (V / A);
   r.back_out = (h2 - h0) / (V / A);
-  std::printf("[displacement] %s: surface rise %.4f cells = %.4f V/A, after lifting out %+.4f V/A; "
-              "water %.6g -> %.6g, worst |W/W_target - 1| %.1e\n",
-              displacement ? "on " : "off", h1 - h0, r.surface_rise, r.back_out, w0, cs.water_volume(), r.worst_water);
+  std::printf("[displacement] %s: surface rise %.4f cells = %.4f V/A", displacement ? "on " : "off", h1 - h0, r.surface_rise);
+  if (lift) std::printf(", after lifting out %+.4f V/A", r.back_out);
+  std::printf("; water %.6g -> %.6g, worst |W/W_target - 1| %.1e\n", w0, cs.water_volume(), r.worst_water);
   return r;
 }
 
@@ -116,12 +120,12 @@ Lowered lower_and_lift(bool displacement, double d = 8.0, int n = 16, double tau
 // than 0.9 d from the sphere's axis. Tolerance 3% of V/A: the coverage's volume of the sphere at
 // 5 sub-cells per axis (within 1%) and the slosh left after 4000 steps.
 TEST(Displacement, SphereLoweredIntoTankRaisesSurfaceByItsVolume) {
-  const Lowered on = lower_and_lift(true);
+  const Lowered on = lower_and_lift(true, false);
   EXPECT_NEAR(on.surface_rise, 1.0, 0.03);
   EXPECT_LT(on.worst_water, 1e-10);
   // Porous to the surface: the sphere drags its gas and the surface rises by less than half
   // (measured 0.43 V/A), the rest of its volume taken out of the water.
-  const Lowered off = lower_and_lift(false);
+  const Lowered off = lower_and_lift(false, false);
   EXPECT_LT(off.surface_rise, 0.6);
 }
 
@@ -130,7 +134,7 @@ TEST(Displacement, SphereLoweredIntoTankRaisesSurfaceByItsVolume) {
 // water part W counts; the level falls by 0.39 V/A below where it started (0.99 V/A without
 // displacement). Kept, disabled, as the statement of the defect.
 TEST(Displacement, DISABLED_SphereLiftedOutLeavesItsWaterBehind) {
-  const Lowered on = lower_and_lift(true);
+  const Lowered on = lower_and_lift(true, true);
   EXPECT_NEAR(on.back_out, 0.0, 0.05);
 }
 // A bed of 8 spheres (d = 6 cells, 7800 kg/m^3) dropped from above into a tank of water 16 cells
