@@ -1,6 +1,7 @@
 #include "coupling/free_surface_run.hpp"
 
 #include "coupling/free_surface_run_impl.hpp"
+#include "lbm/rheology/select_newtonian.hpp"
 #include "lbm/rheology/select_law.hpp"
 #include "lbm/rheology/smagorinsky.hpp"
 
@@ -41,32 +42,21 @@ lbm::RheologyParams run_rheology(const FreeSurfaceRunSpec& spec, bool fines, boo
   return p;
 }
 
-// Newtonian: constant tau or Smagorinsky (register forms, no state bytes); with per-cell fields
-// the Smagorinsky form with the cell scale a = M / rho_f (C_s = 0: Newtonian with per-cell
-// viscosity). Tau bounds from the scene.
+// Newtonian: constant tau, Smagorinsky, or per-cell fields (lbm/rheology/select_newtonian.hpp), in
+// their register forms; the Smagorinsky forms record a state byte per cell (clamp counts for the
+// tau-clamp watchdog). Tau bounds from the scene.
 template <class T>
 void build_newtonian(lbm::Geometry geo, const FreeSurfaceRunSpec& spec, const lbm::RheologyParams& p,
                      std::unique_ptr<Simulation::FluidRun>& out) {
   const auto& fp = spec.params;
   const double rho = spec.scene->fluid.density;
-  const double cs = p.smagorinsky ? p.smagorinsky_constant : 0.0;
-  const T tmin = T(p.tau_min), tmax = T(p.tau_max);
-  if (p.per_cell_fields) {
-    using R = lbm::SmagorinskyOmega<T, rh::PerCellFields<T>>;
-    auto make = [&](const rh::CellFieldPointers<T>& f) {
-      return R{T((fp.tau - 0.5) / 3.0), T(3.0 * cs * cs), tmin, tmax, {f.multiplier, f.density}, {}};
-    };
-    finish_free_surface_run(std::make_unique<FreeSurfaceRunT<T, R>>(std::move(geo), fp, RunFields{true, false, false}, make, rho, spec.walls),
+  const bool les_or_cells = p.smagorinsky || p.per_cell_fields;  // the constant rate clamps nothing
+  const RunFields fields{p.per_cell_fields, false, les_or_cells};
+  rh::select_newtonian<T, rh::CellFlags>(p, fp.tau, [&](const auto& make) {
+    using R = decltype(make(rh::CellFieldPointers<T>{}));
+    finish_free_surface_run(std::make_unique<FreeSurfaceRunT<T, R>>(std::move(geo), fp, fields, make, rho, spec.walls),
                             spec, out);
-  } else if (p.smagorinsky) {
-    auto make = [&](const rh::CellFieldPointers<T>&) { return lbm::make_smagorinsky<T>(fp.tau, cs, p.tau_min, p.tau_max); };
-    using R = decltype(make({}));
-    finish_free_surface_run(std::make_unique<FreeSurfaceRunT<T, R>>(std::move(geo), fp, RunFields{}, make, rho, spec.walls), spec, out);
-  } else {
-    auto make = [&](const rh::CellFieldPointers<T>&) { return lbm::ConstantOmega<T>{T(1.0 / fp.tau)}; };
-    finish_free_surface_run(std::make_unique<FreeSurfaceRunT<T, lbm::ConstantOmega<T>>>(std::move(geo), fp, RunFields{}, make, rho, spec.walls),
-                            spec, out);
-  }
+  });
 }
 
 template <class T>
@@ -77,7 +67,6 @@ void build(lbm::Geometry geo, const FreeSurfaceRunSpec& spec, std::unique_ptr<Si
   auto describe = [&] {
     std::string d = p.describe();
     if (fines && rh::has_yield(rh::law_kind(p))) d += fines_yield ? ", yield stress per cell (fines: base + O'Brien-Julien)" : ", yield stress per cell (fines: M x base)";
-    if (rh::law_kind(p) == rh::LawKind::newtonian) d += " (register form, no clamp counts)";
     return d;
   };
   if constexpr (std::is_same_v<T, float>) {

@@ -70,6 +70,12 @@ DamBreakScene parse_dam_break_scene(const SceneReader& reader, const std::string
     s.smagorinsky_constant = t->number_or("constant", 0.17, {.min = 0.0, .max = 0.5, .min_inclusive = false});
     t->finish();
   }
+  if (auto t = root.optional_table("rheology")) {  // only the clamp of tau (as in simulate's scenes)
+    s.tau_min = t->number_or("tau_min", s.tau_min, {.min = 0.5, .max = 2.0, .min_inclusive = false});
+    s.tau_max = t->number_or("tau_max", s.tau_max, {.min = 0.5, .max = 1e6, .min_inclusive = false});
+    if (!(s.tau_max > s.tau_min)) t->fail("tau_max", "= " + std::to_string(s.tau_max) + " must exceed tau_min = " + std::to_string(s.tau_min));
+    t->finish();
+  }
   if (auto t = root.optional_table("free_surface")) {
     const FreeSurfaceOptions o = parse_free_surface(*t);
     s.reconstruction = o.reconstruction;

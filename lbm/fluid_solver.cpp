@@ -59,13 +59,12 @@ void FluidSolver<T>::initialize(const std::function<void(int, int, int, double&,
 
 template <class T>
 void FluidSolver<T>::select_kernel() {
-  if (params_.rheology.active()) {
-    rheology::bind_rheology(*this, rheology::BindArgs<T>{params_.rheology, params_.tau, rheo_.multiplier.data(),
-                                                         rheo_.density.data(), rheo_.state.data()});
+  if (!params_.rheology.active() && !omega_.empty()) {
+    bind_relaxation(FieldOmega<T>{omega_.data()});  // a rate field set from outside the kernel
     return;
   }
-  if (omega_.empty()) bind_relaxation(ConstantOmega<T>{T(1.0 / params_.tau)});
-  else bind_relaxation(FieldOmega<T>{omega_.data()});
+  rheology::bind_rheology(*this, rheology::BindArgs<T>{params_.rheology, params_.tau, rheo_.multiplier.data(),
+                                                       rheo_.density.data(), rheo_.state.data()});
 }
 
 template <class T>

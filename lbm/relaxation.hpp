@@ -16,6 +16,13 @@ struct has_register_form : std::false_type {};
 template <class R>
 struct has_register_form<R, std::enable_if_t<R::register_form>> : std::true_type {};
 
+// Providers whose register form writes a per-cell state byte for every lane say records_state =
+// true: kernels then call the register form only on whole registers of cells they update.
+template <class R, class = void>
+struct records_state : std::false_type {};
+template <class R>
+struct records_state<R, std::enable_if_t<R::records_state>> : std::true_type {};
+
 // Newtonian fluid, one tau everywhere: no per-cell field.
 template <class T>
 struct ConstantOmega {

@@ -5,8 +5,9 @@
 // Boundaries were applied beforehand by filling the ghost/solid source entries (periodic copy,
 // bounce-back), so the loop body has no flags and no branches. Cells are visited as spans of
 // consecutive fluid cells along x; every policy (collision, relaxation, force) is a template
-// parameter chosen once per scene. The common Newtonian case (BGK/TRT, ConstantOmega, NoForce or
-// UniformAcceleration) is handed to the specialised kernel of lbm/stream_collide_simd.hpp.
+// parameter chosen once per scene, and the cell update is lbm/cell_update.hpp. Providers with a
+// register form (a constant rate, Smagorinsky) with BGK/TRT and no force or a uniform acceleration
+// go to the register kernel of lbm/stream_collide_simd.hpp.
 #include <cstddef>
 #include <cstdint>
 #include <type_traits>
@@ -14,9 +15,9 @@
 
 #include <omp.h>
 
+#include "lbm/cell_update.hpp"
 #include "lbm/collision.hpp"
 #include "lbm/d3q19.hpp"
-#include "lbm/equilibrium.hpp"
 #include "lbm/forcing.hpp"
 #include "lbm/grid.hpp"
 #include "lbm/populations.hpp"
@@ -56,7 +57,7 @@ void stream_collide_generic(const Grid& g, const Populations<T>& src, Population
     // or it falls back to gathers.
     const int tid = omp_get_thread_num();
     const Collision col_t = col;
-    const Relax relax_t = relax;
+    const auto rates = bind_rates<T>(col_t, relax);
     const Force force_t = force;
     std::ptrdiff_t pull[Q];
     const T* in[Q];
@@ -90,19 +91,10 @@ void stream_collide_generic(const Grid& g, const Populations<T>& src, Population
 #pragma GCC ivdep
       for (std::size_t k = 0; k < n; ++k) {
         const std::size_t cell = base + k;
-        T s[Q], seq[Q], j[3], u[3], F[3], drho;
+        T s[Q];
 #pragma GCC unroll 19
         for (int i = 0; i < Q; ++i) s[i] = row_in[i][k];
-        moments(s, drho, j);
-        const T rho = T(1) + drho;
-        force_t(cell, rho, F);
-        const T inv_rho = T(1) / rho;
-        u[0] = (j[0] + T(0.5) * F[0]) * inv_rho;
-        u[1] = (j[1] + T(0.5) * F[1]) * inv_rho;
-        u[2] = (j[2] + T(0.5) * F[2]) * inv_rho;
-        equilibrium_shifted(drho, rho, u, seq);
-        const T omega = relax_t(cell, s, seq, rho, u, F);
-        col_t.collide(s, seq, omega, u, F);
+        update_cell(s, cell, col_t, rates, force_t);
 #pragma GCC unroll 19
         for (int i = 0; i < Q; ++i) row_out[i][k] = s[i];
       }
@@ -117,10 +109,10 @@ template <class T, class Collision, class Relax, class Force>
 void stream_collide(const Grid& g, const Populations<T>& src, Populations<T>& dst, const std::vector<Span>& spans,
                     const Collision& col, const Relax& relax, const Force& force, RowScratch<T>& scratch,
                     bool streaming_stores) {
-  if constexpr (std::is_same_v<Relax, ConstantOmega<T>> &&
+  if constexpr (has_register_form<Relax>::value &&
                 (std::is_same_v<Collision, BGK> || std::is_same_v<Collision, TRT>) &&
                 (std::is_same_v<Force, NoForce<T>> || std::is_same_v<Force, UniformAcceleration<T>>))
-    stream_collide_simd(g, src, dst, spans, col, relax.omega, force, streaming_stores);
+    stream_collide_simd(g, src, dst, spans, col, relax, force, streaming_stores);
   else
     stream_collide_generic(g, src, dst, spans, col, relax, force, scratch, streaming_stores);
 }

@@ -1,8 +1,8 @@
 #pragma once
-// Specialised pull stream-collide for the common Newtonian scene: BGK or TRT, one constant
-// relaxation rate, no force or a uniform acceleration. The update of lbm::stream_collide (moments,
-// then BGK/TRT with Guo forcing in the pair form of lbm/pair_collide.hpp, equal to
-// equilibrium_shifted + BGK/TRT::collide up to round-off) runs on simd::Vec<T>, i.e. on a register of
+// Specialised pull stream-collide for providers with a register form (a constant rate, Smagorinsky):
+// BGK or TRT, no force or a uniform acceleration. The cell update (lbm/cell_update.hpp: with a
+// fixed rate, moments then BGK/TRT with Guo forcing in the pair form of lbm/pair_collide.hpp) runs
+// on simd::Vec<T>, i.e. on a register of
 // consecutive cells along x at once: 19 unaligned row loads at x - c_i, the update in registers,
 // 19 register stores at x. With streaming stores a store fills a whole aligned register-width
 // (one cache line with AVX-512) of each output array, so no row buffer is needed; span ends that
@@ -11,47 +11,17 @@
 #include <type_traits>
 #include <vector>
 
+#include "lbm/cell_update.hpp"
 #include "lbm/collision.hpp"
 #include "lbm/d3q19.hpp"
-#include "lbm/equilibrium.hpp"
 #include "lbm/forcing.hpp"
 #include "lbm/grid.hpp"
-#include "lbm/pair_collide.hpp"
 #include "lbm/populations.hpp"
 #include "lbm/simd.hpp"
 #include "lbm/span.hpp"
 #include "lbm/streaming_store.hpp"
 
 namespace lbm {
-
-// Relaxation rates of the update, fixed for the whole scene.
-template <class T, class Collision>
-struct FixedRates {
-  T omega, omega_m;  // omega_m: TRT only
-  FixedRates(const Collision& col, T omega_p) : omega(omega_p), omega_m(omega_p) {
-    if constexpr (std::is_same_v<Collision, TRT>) omega_m = col.omega_minus(omega_p);
-  }
-};
-
-// One update of the cells s holds (one cell for U = T, a register of cells for U = simd::Vec<T>):
-// moments, then the collision per opposite pair without a separate equilibrium (lbm/pair_collide.hpp;
-// the same update as equilibrium_shifted + BGK/TRT::collide up to round-off).
-template <class U, class T, class Collision, class Force>
-[[gnu::always_inline]] inline void update_cells(U* s, std::size_t cell, const FixedRates<T, Collision>& r,
-                                                const Force& force) {
-  U j[3], u[3], F[3], drho;
-  moments(s, drho, j);
-  const U rho = U(1) + drho;
-  const U inv_rho = U(1) / rho;
-  if constexpr (Force::active) {
-    force(cell, rho, F);
-    for (int a = 0; a < 3; ++a) u[a] = (j[a] + U(0.5) * F[a]) * inv_rho;
-  } else {
-    F[0] = F[1] = F[2] = U(0);
-    for (int a = 0; a < 3; ++a) u[a] = j[a] * inv_rho;
-  }
-  pair_collide<Force::active, false>(s, drho, rho, u, F, U(r.omega), U(r.omega_m));
-}
 
 // scalar: one cell; vector: unaligned register stores; stream: non-temporal register stores
 // (aligned to simd::bytes); stream_halves: two non-temporal half-register stores (aligned to half).
@@ -61,16 +31,16 @@ enum class Store { scalar, vector, stream, stream_halves };
 // (already shifted by -c_i) and 19 destination rows start at rin[i], rout[i]; `cell` is the index of k.
 // flatten: the lattice formulas are inlined here whatever the inliner's budget (T = Vec bodies are
 // large before unrolling), so the 19 registers of cells never go through memory.
-template <Store mode, class T, class Collision, class Force>
+template <Store mode, class T, class Collision, class Rates, class Force>
 [[gnu::flatten]] inline void pull_update(const T* const* rin, T* const* rout, std::size_t k, std::size_t cell,
-                                               const FixedRates<T, Collision>& r, const Force& force) {
+                                         const Collision& col, const Rates& r, const Force& force) {
   using U = std::conditional_t<mode == Store::scalar, T, simd::Vec<T>>;
   U s[d3q19::Q];
   for_q<d3q19::Q>([&](auto i) __attribute__((always_inline)) {
     if constexpr (mode == Store::scalar) s[i] = rin[i][k];
     else s[i] = U::load(rin[i] + k);
   });
-  update_cells(s, cell, r, force);
+  update_cell(s, cell, col, r, force);
   for_q<d3q19::Q>([&](auto i) __attribute__((always_inline)) {
     if constexpr (mode == Store::scalar) rout[i][k] = s[i];
     else if constexpr (mode == Store::vector) s[i].store(rout[i] + k);
@@ -81,9 +51,9 @@ template <Store mode, class T, class Collision, class Force>
 
 inline constexpr std::size_t kAhead = 2;  // prefetch distance in spans
 
-template <Store mode, class T, class Collision, class Force>
+template <Store mode, class T, class Collision, class Relax, class Force>
 void stream_collide_spans(const Grid& g, const Populations<T>& src, Populations<T>& dst, const std::vector<Span>& spans,
-                          const Collision& col, T omega, const Force& force) {
+                          const Collision& col, const Relax& relax, const Force& force) {
   using namespace d3q19;
   constexpr std::size_t W = std::size_t(simd::Vec<T>::width);
   constexpr bool streaming = mode == Store::stream || mode == Store::stream_halves;
@@ -92,7 +62,8 @@ void stream_collide_spans(const Grid& g, const Populations<T>& src, Populations<
 #pragma omp parallel
   {
     // Thread-private copies, so the compiler sees that the stores cannot change them.
-    const FixedRates<T, Collision> rates(col, omega);
+    const Collision col_t = col;
+    const auto rates = bind_rates<T>(col_t, relax);
     const Force force_t = force;
     std::ptrdiff_t pull[Q];
     const T* rin[Q];
@@ -114,12 +85,12 @@ void stream_collide_spans(const Grid& g, const Populations<T>& src, Populations<
       std::size_t k = 0;
       if constexpr (streaming)  // scalar head up to alignment
         for (; k < n && !simd::aligned(rout[0] + k, align); ++k)
-          pull_update<Store::scalar>(rin, rout, k, base + k, rates, force_t);
+          pull_update<Store::scalar>(rin, rout, k, base + k, col_t, rates, force_t);
       for (; k + W <= n; k += W) {
         for_q<d3q19::Q>([&](auto i) __attribute__((always_inline)) { __builtin_prefetch(rpf[i] + k, 0, 3); });
-        pull_update<mode>(rin, rout, k, base + k, rates, force_t);
+        pull_update<mode>(rin, rout, k, base + k, col_t, rates, force_t);
       }
-      for (; k < n; ++k) pull_update<Store::scalar>(rin, rout, k, base + k, rates, force_t);
+      for (; k < n; ++k) pull_update<Store::scalar>(rin, rout, k, base + k, col_t, rates, force_t);
     }
     if constexpr (streaming) stream_fence();
   }
@@ -139,13 +110,13 @@ Store register_store_mode(const Grid& g, const Populations<T>& dst, bool streami
   return Store::vector;
 }
 
-template <class T, class Collision, class Force>
+template <class T, class Collision, class Relax, class Force>
 void stream_collide_simd(const Grid& g, const Populations<T>& src, Populations<T>& dst, const std::vector<Span>& spans,
-                         const Collision& col, T omega, const Force& force, bool streaming_stores) {
+                         const Collision& col, const Relax& relax, const Force& force, bool streaming_stores) {
   switch (register_store_mode(g, dst, streaming_stores)) {
-    case Store::stream: stream_collide_spans<Store::stream>(g, src, dst, spans, col, omega, force); break;
-    case Store::stream_halves: stream_collide_spans<Store::stream_halves>(g, src, dst, spans, col, omega, force); break;
-    default: stream_collide_spans<Store::vector>(g, src, dst, spans, col, omega, force);
+    case Store::stream: stream_collide_spans<Store::stream>(g, src, dst, spans, col, relax, force); break;
+    case Store::stream_halves: stream_collide_spans<Store::stream_halves>(g, src, dst, spans, col, relax, force); break;
+    default: stream_collide_spans<Store::vector>(g, src, dst, spans, col, relax, force);
   }
 }
 

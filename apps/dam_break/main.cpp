@@ -71,7 +71,8 @@ int main(int argc, char** argv) {
                                  {"liquid_cells", "1", ""},
                                  {"interface_cells", "1", ""},
                                  {"liquid_touching_gas", "1", "invariant: must be 0"},
-                                 {"max_speed", "m/s", "over liquid+interface cells"}},
+                                 {"max_speed", "m/s", "over liquid+interface cells"},
+                                 {"clamped_cells", "1", "liquid+interface cells whose tau was clamped to [rheology.tau_min, tau_max]"}},
                                 {{"scene", sc.file}, {"case", "Martin & Moyce 1952, n^2 = " + std::to_string(sc.setup.n2)}});
     std::ofstream front((fsys::path(out) / "front.csv").string()), height((fsys::path(out) / "height.csv").string());
     front << "T,Z\n";
@@ -81,7 +82,7 @@ int main(int argc, char** argv) {
         sc.setup,
         [&](const lbm::fs::DamBreakSample& m) {
           series.append({m.t, m.T, m.Z, m.tau, m.H, m.mass_drift, double(m.liquid), double(m.interface),
-                         double(m.liquid_touching_gas), m.max_speed});
+                         double(m.liquid_touching_gas), m.max_speed, double(m.clamped)});
           front << m.T << "," << m.Z << "\n";
           height << m.tau << "," << m.H << "\n";
           front.flush();

@@ -9,7 +9,7 @@
 #include <stdexcept>
 
 #include "lbm/free_surface/free_surface_solver.hpp"
-#include "lbm/rheology/smagorinsky.hpp"
+#include "lbm/rheology/select_newtonian.hpp"
 
 namespace lbm::fs {
 
@@ -91,8 +91,10 @@ ActiveCells snapshot(const Solver& sv, const UnitConverter& uc) {
   return a;
 }
 
-template <class T, class Relax>
-DamBreakResult run_impl(const DamBreakSetup& s, const UnitConverter& uc, const StabilityReport& rep, Relax relax,
+// make: the selector's factory of the relaxation provider (lbm/rheology/select_newtonian.hpp), given
+// the run's state bytes (clamp counts).
+template <class T, class MakeRelax>
+DamBreakResult run_impl(const DamBreakSetup& s, const UnitConverter& uc, const StabilityReport& rep, const MakeRelax& make,
                         const SampleCallback& on_sample, const FrameCallback& on_frame) {
   DamBreakResult res;
   res.stability = rep;
@@ -116,6 +118,9 @@ DamBreakResult run_impl(const DamBreakSetup& s, const UnitConverter& uc, const S
   p.free_slip_bed = s.free_slip_bed;
   // Walls: back x_min (0), far x_max (1), bed z_min (2), lid z_max (3); periodic span.
   Geometry geo(Grid(nx, ny, nz), {false, true, false}, {0, 1, 2, 2, 2, 3});
+  std::vector<std::uint8_t> state(geo.grid().cells(), std::uint8_t(0));  // rheology::CellState per cell
+  const auto relax = make(rheology::CellFieldPointers<T>{nullptr, nullptr, nullptr, state.data()});
+  using Relax = std::remove_const_t<decltype(relax)>;
   FreeSurfaceSolver<T, Relax> sv(std::move(geo), p, relax);
   const double g_lb = -p.gravity[2];
   sv.initialize([&](int x, int, int z, double& fill, double& rho, std::array<double, 3>& u) {
@@ -132,6 +137,14 @@ DamBreakResult run_impl(const DamBreakSetup& s, const UnitConverter& uc, const S
   const long frame_every = s.frame_dT > 0 ? std::max(1L, long(std::lround(s.frame_dT / T_per_step))) : 0;
   auto record = [&] {
     DamBreakSample m = measure(sv, s, uc, m0);
+    if constexpr (records_state<Relax>::value) {
+      const std::size_t nc = state.size();
+      std::size_t clamped = 0;
+#pragma omp parallel for reduction(+ : clamped) schedule(static)
+      for (std::size_t c = 0; c < nc; ++c)
+        clamped += (sv.flag(c) & (kLiquid | kInterface)) && (state[c] & (rheology::kClampedHigh | rheology::kClampedLow));
+      m.clamped = clamped;
+    }
     res.max_mass_drift = std::max(res.max_mass_drift, std::fabs(m.mass_drift));
     res.max_liquid_touching_gas = std::max(res.max_liquid_touching_gas, m.liquid_touching_gas);
     if (m.interface > 0) {
@@ -159,9 +172,18 @@ DamBreakResult run_impl(const DamBreakSetup& s, const UnitConverter& uc, const S
 template <class T>
 DamBreakResult run_precision(const DamBreakSetup& s, const UnitConverter& uc, const StabilityReport& rep,
                              const SampleCallback& on_sample, const FrameCallback& on_frame) {
-  if (s.smagorinsky)
-    return run_impl<T>(s, uc, rep, make_smagorinsky<T>(rep.tau, s.smagorinsky_constant), on_sample, on_frame);
-  return run_impl<T>(s, uc, rep, ConstantOmega<T>{T(1.0 / rep.tau)}, on_sample, on_frame);
+  // the relaxation by the selector of every solver (lbm/rheology/select_newtonian.hpp), tau bounds
+  // from the scene ([rheology] tau_min, tau_max), clamp counts from the state bytes
+  RheologyParams rp;
+  rp.smagorinsky = s.smagorinsky;
+  rp.smagorinsky_constant = s.smagorinsky_constant;
+  rp.tau_min = s.tau_min;
+  rp.tau_max = s.tau_max;
+  DamBreakResult res;
+  rheology::select_newtonian<T, rheology::CellFlags, false>(rp, rep.tau, [&](const auto& make) {
+    res = run_impl<T>(s, uc, rep, make, on_sample, on_frame);
+  });
+  return res;
 }
 
 }  // namespace

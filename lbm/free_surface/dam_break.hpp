@@ -47,6 +47,7 @@ struct DamBreakSetup {
   double magic = 3.0 / 16.0;
   bool smagorinsky = true;
   double smagorinsky_constant = 0.17;  // Lilly (1967) value
+  double tau_min = 0.5 + 1e-6, tau_max = 1e3;  // clamp of tau (RheologyParams' defaults; scene [rheology])
   Reconstruction reconstruction = Reconstruction::gas_links;
   double hysteresis = 1e-3;
   double isolated_fill = 1.0;
@@ -65,6 +66,7 @@ struct DamBreakSample {
   double min_fill = 0, max_fill = 0, max_held_excess = 0;
   bool finite = true;
   double max_speed = 0;                          // m/s over liquid+interface cells
+  std::size_t clamped = 0;                       // liquid+interface cells whose tau was clamped (LES)
 };
 
 // What a frame writer needs, in plain numbers (world coordinates: voxel (i,j,k) has its centre at

@@ -77,9 +77,11 @@
 #include <variant>
 #include <vector>
 
+#include "lbm/cell_update.hpp"
 #include "lbm/collision.hpp"
 #include "lbm/d3q19.hpp"
 #include "lbm/equilibrium.hpp"
+#include "lbm/forcing.hpp"
 #include "lbm/free_surface/cell_flags.hpp"
 #include "lbm/free_surface/interface_run_simd.hpp"
 #include "lbm/free_surface/liquid_run_simd.hpp"
@@ -527,12 +529,12 @@ void FreeSurfaceSolver<T, Relax>::kernel(const Col& col) {
   // normal n: rho_G (1 + 3 g.(x - x_s)) + rho_G (1 - 1.5 c_i.g_n), g_n = (g.n) n (without the datum:
   // rho_G; without a normal, g_n = g)
   psm::SolidCoverageOf<T>* cov = coverage_;
-  const bool nt_weighting = cov && cov->weighting == psm::Weighting::noble_torczynski;
   const bool stream = register_store_mode(g, g_, true) == Store::stream;  // outputs aligned alike
 #pragma omp parallel if (active_cells_ > p_.parallel.free_surface_cells)
   {
     const Col col_t = col;
-    const Relax relax_t = relax_;
+    const auto rates = bind_rates<T>(col_t, relax_);  // lbm/cell_update.hpp
+    const UniformAcceleration<T> gravity{{grav[0], grav[1], grav[2]}};
     std::ptrdiff_t off[Q], off_h[Q];  // off_h: the link's horizontal part (free-slip bed)
     int mirror[Q];                    // the link mirrored in the bed plane
     const T* in[Q];
@@ -552,21 +554,14 @@ void FreeSurfaceSolver<T, Relax>::kernel(const Col& col) {
     T* rho_p = rho_.data();
     T* const u_p[3] = {u_[0].data(), u_[1].data(), u_[2].data()};
     constexpr std::size_t W = std::size_t(simd::Vec<T>::width);
-    const T* in10[10] = {nullptr};
-    T* out4[4] = {nullptr};
-    if (cov) {
-      in10[0] = cov->E.data();
-      for (int a = 0; a < 3; ++a) in10[1 + a] = cov->EU[a].data();
-      for (int a = 0; a < 6; ++a) in10[4 + a] = cov->EUU[a].data();
-      out4[0] = cov->q.data();
-      for (int a = 0; a < 3; ++a) out4[1 + a] = cov->m[a].data();
-    }
+    psm::SlotArrays<T> slots{};  // the coverage's slot arrays (lbm/psm/solid_term.hpp)
+    if (cov) slots = psm::SlotArrays<T>(*cov);
     const std::size_t aligned_cell = g.index(1, 1, 1);  // 64-byte aligned in every array (Populations)
     auto liquid_run = [&](std::size_t c0, std::size_t n, auto walls) __attribute__((always_inline)) {
 #pragma GCC ivdep
       for (std::size_t q = 0; q < n; ++q) {
         const std::size_t cell = c0 + q;
-        T s[Q], seq[Q], j[3], u[3], F[3], drho;
+        T s[Q];
         double dm = 0.0;  // (1a) full exchange; double: m = rho (liquid_run_simd.hpp)
         s[0] = in[0][cell];
 #pragma GCC unroll 18
@@ -583,20 +578,11 @@ void FreeSurfaceSolver<T, Relax>::kernel(const Col& col) {
           }
         }
         if constexpr (fs::liquid_holds_mass<T>) mass_[cell] += dm;
-        moments(s, drho, j);
-        const T rho = T(1) + drho;
-        F[0] = rho * grav[0]; F[1] = rho * grav[1]; F[2] = rho * grav[2];
-        const T inv_rho = T(1) / rho;
-        u[0] = (j[0] + T(0.5) * F[0]) * inv_rho;
-        u[1] = (j[1] + T(0.5) * F[1]) * inv_rho;
-        u[2] = (j[2] + T(0.5) * F[2]) * inv_rho;
-        equilibrium_shifted(drho, rho, u, seq);
-        const T omega = relax_t(cell, s, seq, rho, u, F);
-        col_t.collide(s, seq, omega, u, F);
+        const CellMoments<T> cm = update_cell(s, cell, col_t, rates, gravity);  // lbm/cell_update.hpp
 #pragma GCC unroll 19
         for (int i = 0; i < Q; ++i) out[i][cell] = s[i];
-        rho_[cell] = rho;
-        u_[0][cell] = u[0]; u_[1][cell] = u[1]; u_[2][cell] = u[2];
+        rho_[cell] = cm.rho;
+        u_[0][cell] = cm.u[0]; u_[1][cell] = cm.u[1]; u_[2][cell] = cm.u[2];
       }
     };
     // Runs of liquid cells a register at a time (providers with a register form): a partial
@@ -622,10 +608,16 @@ void FreeSurfaceSolver<T, Relax>::kernel(const Col& col) {
     auto register_cells = [&](std::size_t q, std::size_t n, auto streamed, auto covered,
                               const fs::CoveredSlots<T>* cs) __attribute__((always_inline)) {
       constexpr bool st = decltype(streamed)::value, cv = decltype(covered)::value;
+      if constexpr (records_state<Relax>::value && !cv) {
+        if (n < W) {  // a provider that writes every lane's state byte: a partial register cell by cell
+          liquid_run(q, n, std::true_type{});
+          return;
+        }
+      }
       if constexpr (has_register_form<Relax>::value) {
         if (fs::any_byte_set(near_wall + q, int(n)))
-          fs::liquid_register<true, st, cv>(in, out, off, q, int(n), flags, fs::kWall, mass, rho_p, u_p, grav, col_t, relax_t, cs);
-        else fs::liquid_register<false, st, cv>(in, out, off, q, int(n), flags, fs::kWall, mass, rho_p, u_p, grav, col_t, relax_t, cs);
+          fs::liquid_register<true, st, cv>(in, out, off, q, int(n), flags, fs::kWall, mass, rho_p, u_p, col_t, rates, gravity, cs);
+        else fs::liquid_register<false, st, cv>(in, out, off, q, int(n), flags, fs::kWall, mass, rho_p, u_p, col_t, rates, gravity, cs);
       }
     };
     const std::false_type plain{};
@@ -686,7 +678,7 @@ void FreeSurfaceSolver<T, Relax>::kernel(const Col& col) {
           for (; k + W <= k1; k += W) {
             const std::size_t q = base + k;
             if (slot_[q + W - 1] - slot_[q] != W - 1) break;
-            const fs::CoveredSlots<T> cs{in10, cov->mixed.data(), out4, slot_[q], nt_weighting};
+            const fs::CoveredSlots<T> cs{&slots, slot_[q]};
             if (stream && (q - aligned_cell) % W == 0) register_cells(q, W, std::true_type{}, std::true_type{}, &cs);
             else register_cells(q, W, std::false_type{}, std::true_type{}, &cs);
             done = true;
@@ -695,10 +687,13 @@ void FreeSurfaceSolver<T, Relax>::kernel(const Col& col) {
           if constexpr (std::is_same_v<T, double>) {
             if (k1 == k) {
               while (k1 < len && flags[base + k1] == fs::kInterface) ++k1;
-              if (k1 - k >= kInterfaceRun) {
+              // a provider that writes every lane's state byte takes whole registers only; the rest
+              // of the run goes by the general path
+              const std::size_t run = records_state<Relax>::value ? (k1 - k) / W * W : k1 - k;
+              if (run >= kInterfaceRun) {
                 const fs::InterfaceInputs iface{flags, fill, mass, rho_p, u_p, axis, p_.rho_gas, p_.gravity.data(), use_normal, datum};
-                for (; k < k1; k += std::min(W, k1 - k))
-                  fs::interface_register(in, out, off, base + k, int(std::min(W, k1 - k)), iface, col_t, relax_t);
+                for (const std::size_t e = k + run; k < e; k += std::min(W, e - k))
+                  fs::interface_register(in, out, off, base + k, int(std::min(W, e - k)), iface, col_t, rates, gravity);
                 continue;
               }
             }
@@ -723,7 +718,7 @@ void FreeSurfaceSolver<T, Relax>::kernel(const Col& col) {
         // General path: interface cells, and liquid cells covered by particles (kSolid).
         const std::uint8_t self = flags[cell];
         const bool self_liquid = (self & fs::kLiquid) != 0;
-        T s[Q], seq[Q], j[3], u[3], F[3], drho;
+        T s[Q];
         double dm = 0.0;
         s[0] = in[0][cell];
         {
@@ -787,35 +782,21 @@ void FreeSurfaceSolver<T, Relax>::kernel(const Col& col) {
           }
         }
         if (fs::liquid_holds_mass<T> || !self_liquid) mass_[cell] += dm;
-        // (1c) collision with gravity (Guo forcing), same pieces as the plain core
-        moments(s, drho, j);
-        const T rho = T(1) + drho;
-        F[0] = rho * grav[0]; F[1] = rho * grav[1]; F[2] = rho * grav[2];
-        const T inv_rho = T(1) / rho;
-        u[0] = (j[0] + T(0.5) * F[0]) * inv_rho;
-        u[1] = (j[1] + T(0.5) * F[1]) * inv_rho;
-        u[2] = (j[2] + T(0.5) * F[2]) * inv_rho;
-        equilibrium_shifted(drho, rho, u, seq);
-        const T omega = relax_t(cell, s, seq, rho, u, F);
+        // (1c) the cell update with gravity (lbm/cell_update.hpp); a partially saturated cell
+        // (kSolid) with the solid term, its outputs weighted by the cell's fluid share phi
+        CellMoments<T> cm;
         if (self & fs::kSolid) {
-          // partially saturated cell: NT collision, outputs weighted by the fluid share phi
           const std::size_t sl = slot_[cell];
-          psm::CellSolid<T> sol;
-          sol.E = T(cov->E[sl]);
-          for (int a = 0; a < 3; ++a) sol.EU[a] = T(cov->EU[a][sl]);
-          psm::second_moments(in10 + 4, sl, cov->mixed.data(), sol.E, sol.EU, sol.EUU);
-          T post[Q];
-          const T beta = psm::collide_cell(s, drho, rho, u, F, omega, col_t, sol, post, nt_weighting);
-          for (int i = 0; i < Q; ++i) out[i][cell] = post[i];
+          psm::SolidTerm<T> solid = slots.template load<T>(sl);
+          cm = update_cell(s, cell, col_t, rates, gravity, solid);
           const T phi = self_liquid ? T(1) : T(std::clamp(fill[cell], 0.0, 1.0));
-          cov->q[sl] = phi * (beta * rho);
-          for (int a = 0; a < 3; ++a) cov->m[a][sl] = phi * (beta * rho * u[a] - F[a]);
+          slots.store(sl, solid.beta, cm.rho, cm.u, cm.F, phi);
         } else {
-          col_t.collide(s, seq, omega, u, F);
-          for (int i = 0; i < Q; ++i) out[i][cell] = s[i];
+          cm = update_cell(s, cell, col_t, rates, gravity);
         }
-        rho_[cell] = rho;
-        u_[0][cell] = u[0]; u_[1][cell] = u[1]; u_[2][cell] = u[2];
+        for (int i = 0; i < Q; ++i) out[i][cell] = s[i];
+        rho_[cell] = cm.rho;
+        u_[0][cell] = cm.u[0]; u_[1][cell] = cm.u[1]; u_[2][cell] = cm.u[2];
       }
     }
     if (stream) stream_fence();

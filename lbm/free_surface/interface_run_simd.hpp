@@ -10,15 +10,16 @@
 //        normal rule, links arriving against the normal n = -grad eps; rho_G,i is the gas density at
 //        the link midpoint, extrapolated hydrostatically from the surface inside the cell along its
 //        normal (datum);
-//   (1c) Guo-forced collision with gravity through the relaxation provider's register form.
+//   (1c) the cell update with gravity as the body force (lbm/cell_update.hpp), the relaxation
+//        provider in its register form.
 // Only for interface cells not covered by particles (flags exactly kInterface) and providers with a
 // register form; the solver takes it for runs of a few cells or more (the top layer of a sheet),
 // single cells (the ends of rows) stay on the scalar path.
 #include <cstddef>
 #include <cstdint>
 
+#include "lbm/cell_update.hpp"
 #include "lbm/d3q19.hpp"
-#include "lbm/equilibrium.hpp"
 #include "lbm/free_surface/cell_flags.hpp"
 #include "lbm/simd.hpp"
 
@@ -37,10 +38,10 @@ struct InterfaceInputs {
   bool normal_rule, datum;
 };
 
-template <class Col, class Relax>
+template <class Col, class Rates, class Force>
 [[gnu::flatten]] inline void interface_register(const double* const* in, double* const* out, const std::ptrdiff_t* off,
                                                 std::size_t cell, int n, const InterfaceInputs& a, const Col& col,
-                                                const Relax& relax) {
+                                                const Rates& rates, const Force& force) {
   using namespace d3q19;
   using V = simd::Vec<double>;
   const V one(1.0), zero(0.0);
@@ -67,7 +68,7 @@ template <class Col, class Relax>
     for (int d = 0; d < 3; ++d) gl[d] = select(has, gn * (nrm[d] / den), gl[d]);
     gs = if_positive(has, t);
   }
-  V s[Q], seq[Q], j[3], u[3], F[3], drho;
+  V s[Q];
   V dm = zero;
   s[0] = V::load(in[0] + cell);
   for_q<Q>([&](auto i) __attribute__((always_inline)) {
@@ -89,17 +90,10 @@ template <class Col, class Relax>
     }
   });
   (V::load(a.mass + cell) + dm).store_first(a.mass + cell, n);
-  moments(s, drho, j);
-  const V rho = one + drho;
-  for (int d = 0; d < 3; ++d) F[d] = rho * V(a.gravity[d]);
-  const V inv_rho = one / rho;
-  for (int d = 0; d < 3; ++d) u[d] = (j[d] + V(0.5) * F[d]) * inv_rho;
-  equilibrium_shifted(drho, rho, u, seq);
-  const V omega = relax(cell, s, seq, rho, u, F);
-  col.collide(s, seq, omega, u, F);
+  const CellMoments<V> cm = update_cell(s, cell, col, rates, force);  // (1c), lbm/cell_update.hpp
   for_q<Q>([&](auto i) __attribute__((always_inline)) { s[i].store_first(out[i] + cell, n); });
-  rho.store_first(a.rho + cell, n);
-  for (int d = 0; d < 3; ++d) u[d].store_first(a.u[d] + cell, n);
+  cm.rho.store_first(a.rho + cell, n);
+  for (int d = 0; d < 3; ++d) cm.u[d].store_first(a.u[d] + cell, n);
 }
 
 }  // namespace lbm::fs

@@ -4,9 +4,8 @@
 // The same update as the solver's scalar liquid run, on simd::Vec<T>::width consecutive cells at
 // once: pull streaming, the mass exchange dm = sum_i f_i(x - c_i) - f_ibar(x) (Koerner eq. 7-9, a
 // liquid cell exchanges in full with every non-gas neighbour; no liquid cell touches gas), then
-// moments, Guo-forced equilibrium with gravity, the relaxation
-// provider's rate and the BGK/TRT collision (lbm/collision.hpp), and the stores of the populations,
-// rho and u. Only for providers with a register form (lbm/relaxation.hpp, has_register_form).
+// the cell update with gravity as the body force (lbm/cell_update.hpp), and the stores of the
+// populations, rho and u. Only for providers with a register form (lbm/relaxation.hpp, has_register_form).
 // Liquid cells next to walls take the same update with the walls' links bounced back, lane by lane.
 // A liquid cell's mass is its density (Koerner et al. 2005: m = rho for full cells), and its mass
 // exchange, the sum over its non-wall links of f_i(x - c_i) - f_ibar(x), is its density change
@@ -22,12 +21,9 @@
 #include <cstring>
 #include <type_traits>
 
+#include "lbm/cell_update.hpp"
 #include "lbm/d3q19.hpp"
-#include "lbm/collision.hpp"
-#include "lbm/equilibrium.hpp"
-#include "lbm/pair_collide.hpp"
-#include "lbm/psm/psm_kernel.hpp"
-#include "lbm/relaxation.hpp"
+#include "lbm/psm/solid_term.hpp"
 #include "lbm/simd.hpp"
 
 namespace lbm::fs {
@@ -51,29 +47,28 @@ inline bool any_byte_set(const std::uint8_t* p, int n) {
 // (half-way). stream: the populations
 // of a whole register go out with non-temporal stores (out[i] + cell aligned to simd::bytes).
 // Liquid cells covered by particles (covered = true; whole registers whose slots are consecutive):
-// the PSM collision (lbm/psm/psm_kernel.hpp, psm_collide) in place of the fluid one, the solid
-// moments read from and q = beta rho, m = beta rho u - F written to the coverage's slot arrays from
-// `slot` on, as the scalar general path does for a liquid cell (fluid share 1).
+// the cell update with the solid term (lbm/psm/solid_term.hpp), the solid moments read from and
+// q = beta rho, m = beta rho u - F written to the coverage's slot arrays from `slot` on, as the
+// scalar general path does for a liquid cell (fluid share 1).
 template <class T>
 inline constexpr bool liquid_holds_mass = !std::is_same_v<T, double>;  // see above
 
+// Covered cells of a register: the coverage's slot arrays and the first lane's slot (consecutive).
 template <class T>
 struct CoveredSlots {
-  const T* const* in10;  // E, EU[3], EUU[6]
-  const std::uint8_t* mixed;
-  T* const* out4;        // q, m[3]
+  const psm::SlotArrays<T>* arrays;
   std::size_t slot;
-  bool nt_weighting;
 };
 
-template <bool walls, bool stream, bool covered, class T, class Col, class Relax>
+template <bool walls, bool stream, bool covered, class T, class Col, class Rates, class Force>
 [[gnu::flatten]] inline void liquid_register(const T* const* in, T* const* out, const std::ptrdiff_t* off, std::size_t cell,
-                                             int n, const std::uint8_t* flags, std::uint8_t wall_bit, double* mass, T* rho_out, T* const* u_out, const T* grav, const Col& col, const Relax& relax,
-                                             const CoveredSlots<T>* cs = nullptr) {
+                                             int n, const std::uint8_t* flags, std::uint8_t wall_bit, double* mass,
+                                             T* rho_out, T* const* u_out, const Col& col, const Rates& rates,
+                                             const Force& force, const CoveredSlots<T>* cs = nullptr) {
   using namespace d3q19;
   using V = simd::Vec<T>;
   constexpr int W = V::width;
-  V s[Q], seq[Q], j[3], u[3], F[3], drho;
+  V s[Q];
   simd::WideSum<T> dm;  // float: the link sums of the mass exchange (see above)
   s[0] = V::load(in[0] + cell);
   for_q<Q>([&](auto i) __attribute__((always_inline)) {
@@ -91,35 +86,19 @@ template <bool walls, bool stream, bool covered, class T, class Col, class Relax
     }
   });
   if constexpr (liquid_holds_mass<T>) dm.add_to(mass + cell, n);
-  moments(s, drho, j);
-  const V rho = V(1) + drho;
-  for (int d = 0; d < 3; ++d) F[d] = rho * V(grav[d]);
-  const V inv_rho = V(1) / rho;
-  for (int d = 0; d < 3; ++d) u[d] = (j[d] + V(0.5) * F[d]) * inv_rho;
-  // the equilibrium serves the rate providers that read it (LES) and the full collision below;
-  // a fixed rate takes the pair forms, which need none
-  constexpr bool fixed_rate = std::is_same_v<Relax, ConstantOmega<T>>;
-  if constexpr (!fixed_rate) equilibrium_shifted(drho, rho, u, seq);
-  const V omega = relax(cell, s, seq, rho, u, F);
-  if constexpr (covered) {
-    V sol[10];
-    for_q<4>([&](auto a) __attribute__((always_inline)) { sol[a] = psm::load_slots<V>(cs->in10[a] + cs->slot); });
-    psm::second_moments(cs->in10 + 4, cs->slot, cs->mixed, sol[0], sol + 1, sol + 4);
-    V omega_m = omega;
-    if constexpr (std::is_same_v<Col, TRT>) omega_m = col.omega_minus(omega);
-    const V beta = psm::solid_beta(sol[0], V(1) / omega - V(0.5), cs->nt_weighting);
-    psm::psm_collide<true>(s, drho, rho, u, F, omega, omega_m, beta, sol + 1, sol + 4, sol[0]);
-    const V q = beta * rho;
-    psm::store_slots(cs->out4[0] + cs->slot, q);
-    for (int a = 0; a < 3; ++a) psm::store_slots(cs->out4[1 + a] + cs->slot, q * u[a] - F[a]);
-  } else if constexpr (fixed_rate) {
-    // fixed rate: the pair form without the equilibrium (lbm/pair_collide.hpp), as the plain core
-    V omega_m = omega;
-    if constexpr (std::is_same_v<Col, TRT>) omega_m = col.omega_minus(omega);
-    pair_collide<true, false>(s, drho, rho, u, F, omega, omega_m);
-  } else {
-    col.collide(s, seq, omega, u, F);
-  }
+  // the cell update (lbm/cell_update.hpp): the PSM collision for covered cells
+  const CellMoments<V> cm = [&]() __attribute__((always_inline)) {
+    if constexpr (covered) {
+      psm::SolidTerm<V> solid = cs->arrays->template load<V>(cs->slot);
+      const CellMoments<V> m = update_cell(s, cell, col, rates, force, solid);
+      cs->arrays->store(cs->slot, solid.beta, m.rho, m.u, m.F);
+      return m;
+    } else {
+      return update_cell(s, cell, col, rates, force);
+    }
+  }();
+  const V rho = cm.rho;
+  const V* u = cm.u;
   if (n == W) {
     for_q<Q>([&](auto i) __attribute__((always_inline)) {
       if constexpr (stream) s[i].stream(out[i] + cell);

@@ -26,7 +26,7 @@
 #include <vector>
 
 #include "lbm/simd.hpp"
-#include "lbm/stream_collide.hpp"
+#include "lbm/span.hpp"
 
 namespace lbm::psm {
 

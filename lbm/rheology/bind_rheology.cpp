@@ -16,20 +16,12 @@ void bind_rheology(FluidSolver<T>& s, const BindArgs<T>& a) {
   }
 }
 
+// Constant, Smagorinsky or per-cell Newtonian (select_newtonian.hpp), with state bytes: clamp
+// counts for the watchdog.
 template <class T>
 void bind_newtonian(FluidSolver<T>& s, const BindArgs<T>& a) {
-  const T mu0 = T((a.tau - 0.5) / 3.0);
-  const T c2x3 = T(3.0 * a.p.smagorinsky_constant * a.p.smagorinsky_constant);
-  const T tmin = T(a.p.tau_min), tmax = T(a.p.tau_max);
-  const CellFlags flags{a.state};
-  if (a.p.smagorinsky) {
-    if (a.p.per_cell_fields)
-      s.bind_relaxation(SmagorinskyOmega<T, PerCellFields<T>, CellFlags>{mu0, c2x3, tmin, tmax, {a.multiplier, a.density}, flags});
-    else
-      s.bind_relaxation(SmagorinskyOmega<T, UniformCells<T>, CellFlags>{mu0, c2x3, tmin, tmax, {}, flags});
-  } else {
-    bind_law<T, Newtonian<T>>(s, a);  // only reached with per-cell fields
-  }
+  const CellFieldPointers<T> f{a.multiplier, a.density, nullptr, a.state};
+  select_newtonian<T, CellFlags>(a.p, a.tau, [&](const auto& make) { s.bind_relaxation(make(f)); });
 }
 
 template <class T>

@@ -1,11 +1,12 @@
 #pragma once
-// Selection of the rheology provider for the fluid core, once per scene (called from
-// FluidSolver::select_kernel when FluidParams::rheology.active()): the law from select_law.hpp,
+// Selection of the relaxation provider for the fluid core, once per scene (called from
+// FluidSolver::select_kernel): Newtonian by select_newtonian.hpp, a law from select_law.hpp
 // composed with LES and per-cell fields by compose_relaxation.hpp. Each law's kernels are
 // instantiated in their own translation unit (bind_*.cpp) to keep compile times parallel.
 #include "lbm/fluid_solver.hpp"
 #include "lbm/rheology/compose_relaxation.hpp"
 #include "lbm/rheology/select_law.hpp"
+#include "lbm/rheology/select_newtonian.hpp"
 #include "lbm/rheology/smagorinsky.hpp"
 
 namespace lbm::rheology {

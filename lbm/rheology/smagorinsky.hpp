@@ -34,8 +34,11 @@ struct SmagorinskyOmega {
   Cells cells{};
   Flags flags{};
 
-  // Also on a register of cells (simd::Vec<T>) when no per-cell state byte is written.
-  static constexpr bool register_form = std::is_same_v<Flags, rheology::NoFlags>;
+  // Also on a register of cells (simd::Vec<T>). With state bytes (CellFlags) the register form
+  // writes the bytes of all its lanes: kernels call it only on whole registers of cells they update
+  // (records_state; the partial registers of a run go cell by cell).
+  static constexpr bool register_form = true;
+  static constexpr bool records_state = !std::is_same_v<Flags, rheology::NoFlags>;
 
   // tau for a given b = tau |S| and cell scale a (exposed for tests); U = T or simd::Vec<T>.
   template <class U>
@@ -56,9 +59,13 @@ struct SmagorinskyOmega {
   // the cells cell .. cell + width of a register
   using V = simd::Vec<T>;
   inline V operator()(std::size_t cell, const V* s, const V* seq, V rho, const V* u, const V* F) const {
-    static_assert(register_form, "SmagorinskyOmega: the register form writes no per-cell state");
     const V b = rheology::strain_rate_times_tau(s, seq, rho, u, F);
-    return V(1) / simd::clamp(tau_of(b, cells.template at<V>(cell)), V(tau_min), V(tau_max));
+    const V t = tau_of(b, cells.template at<V>(cell));
+    if constexpr (records_state)
+      for (int k = 0; k < V::width; ++k)
+        flags(cell + std::size_t(k), t.v[k] > tau_max ? rheology::kClampedHigh
+                                                      : (t.v[k] < tau_min ? rheology::kClampedLow : rheology::kYielded));
+    return V(1) / simd::clamp(t, V(tau_min), V(tau_max));
   }
 };
 

@@ -3,12 +3,15 @@
 // interface_run_simd.hpp: runs of interface cells, double populations) against its
 // scalar path on the same scene: a dam break in a y-periodic box with walls on x and z, so that
 // bulk, near-wall and interface cells, short and long runs all occur. The providers with a register
-// form (ConstantOmega, SmagorinskyOmega without state bytes) are compared with providers of the
-// same physics that have none (FieldOmega holding the same rate, SmagorinskyOmega writing state
-// bytes): the same flags in every cell and the same mass and populations to round-off.
+// form (ConstantOmega, SmagorinskyOmega with or without state bytes) are compared with providers of
+// the same physics that have none (FieldOmega holding the same rate, SmagorinskyOmega with its
+// register form hidden): the same flags in every cell and the same mass and populations to
+// round-off, and with state bytes the same byte in every active cell (whole registers write the
+// bytes of all their lanes; partial registers go cell by cell).
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <vector>
 
 #include "lbm/free_surface/free_surface_solver.hpp"
@@ -17,6 +20,13 @@
 using namespace lbm;
 
 namespace {
+
+// A provider with its register form hidden: the kernels take the scalar path for it.
+template <class R>
+struct ScalarOnly : R {
+  static constexpr bool register_form = false;
+  static constexpr bool records_state = false;
+};
 
 const int nx = 43, ny = 5, nz = 24;  // 43: runs that end inside a register
 
@@ -175,9 +185,55 @@ TEST(FreeSurfaceRegisterPath, SmagorinskyEqualsScalarPathDouble) {
   const int n = box().grid().cells();
   std::vector<std::uint8_t> state(n, 0);
   const auto les = make_smagorinsky<double>(0.5 + 1e-4, 0.17);
-  using Scalar = SmagorinskyOmega<double, rheology::UniformCells<double>, rheology::CellFlags>;
-  const Scalar les_scalar{les.mu0, les.c2x3, les.tau_min, les.tau_max, {}, {state.data()}};
+  using Scalar = ScalarOnly<SmagorinskyOmega<double, rheology::UniformCells<double>, rheology::CellFlags>>;
+  Scalar les_scalar;
+  static_cast<SmagorinskyOmega<double, rheology::UniformCells<double>, rheology::CellFlags>&>(les_scalar) = {
+      les.mu0, les.c2x3, les.tau_min, les.tau_max, {}, {state.data()}};
   run_pair<double>(les, les_scalar, CollisionModel::trt, 400, 1e-12);
+}
+
+// State bytes from the register form (issue 21: clamp counts from every path): with tau_max just
+// above tau_0 the sheared cells clamp; the register path writes the same byte in every active cell
+// as the scalar path, and no byte outside them.
+TEST(FreeSurfaceRegisterPath, SmagorinskyStateBytesEqualScalarPathDouble) {
+  const int n = box().grid().cells();
+  std::vector<std::uint8_t> sa(n, 0), sb(n, 0);
+  using Les = SmagorinskyOmega<double, rheology::UniformCells<double>, rheology::CellFlags>;
+  const Les a{1e-4 / 3.0, 3 * 0.17 * 0.17, 0.5 + 1e-9, 0.5 + 1.5e-3, {}, {sa.data()}};
+  ScalarOnly<Les> b;
+  static_cast<Les&>(b) = Les{1e-4 / 3.0, 3 * 0.17 * 0.17, 0.5 + 1e-9, 0.5 + 1.5e-3, {}, {sb.data()}};
+  static_assert(records_state<Les>::value && !records_state<ScalarOnly<Les>>::value);
+  FreeSurfaceSolver<double, Les> ra(box(), params(CollisionModel::trt), a);
+  FreeSurfaceSolver<double, ScalarOnly<Les>> rb(box(), params(CollisionModel::trt), b);
+  start(ra);
+  start(rb);
+  for (int k = 0; k < 200; ++k) {
+    ra.step();
+    rb.step();
+  }
+  const Diff d = compare(ra, rb);
+  EXPECT_EQ(d.flag_mismatch, 0u);
+  EXPECT_LT(d.population, 1e-12);
+  std::size_t active = 0, clamped = 0, differ = 0, outside = 0;
+  const Grid& g = ra.grid();
+  for (int z = 1; z <= nz; ++z)
+    for (int y = 1; y <= ny; ++y)
+      for (int x = 1; x <= nx; ++x) {
+        const std::size_t c = g.index(x, y, z);
+        if (!(ra.flag(c) & (fs::kLiquid | fs::kInterface))) {
+          // a gas cell keeps the byte of its last update as a fluid cell in both runs
+          outside += sa[c] != sb[c];
+          continue;
+        }
+        ++active;
+        clamped += (sa[c] & rheology::kClampedHigh) != 0;
+        differ += sa[c] != sb[c];
+      }
+  std::printf("state bytes: %zu active cells, %zu clamped high, %zu differ, %zu differ outside\n", active, clamped, differ, outside);
+  EXPECT_EQ(differ, 0u);
+  EXPECT_EQ(outside, 0u);
+  EXPECT_GT(clamped, active / 20) << "the scene must clamp for the comparison to mean anything";
+  EXPECT_LT(clamped, active) << "and not everywhere";
 }
 
 TEST(FreeSurfaceRegisterPath, SmagorinskyPerCellFieldsEqualsScalarPathDouble) {
@@ -187,9 +243,10 @@ TEST(FreeSurfaceRegisterPath, SmagorinskyPerCellFieldsEqualsScalarPathDouble) {
   for (int c = 0; c < n; ++c) { mult[c] = 1.0 + 0.5 * std::sin(0.37 * c); dens[c] = 1.0 + 0.2 * std::cos(0.11 * c); }
   std::vector<std::uint8_t> state(n, 0);
   using Reg = SmagorinskyOmega<double, rheology::PerCellFields<double>>;
-  using Scalar = SmagorinskyOmega<double, rheology::PerCellFields<double>, rheology::CellFlags>;
+  using Flagged = SmagorinskyOmega<double, rheology::PerCellFields<double>, rheology::CellFlags>;
   const Reg a{1e-3, 3 * 0.17 * 0.17, 0.5 + 1e-9, 1e3, {mult.data(), dens.data()}, {}};
-  const Scalar b{1e-3, 3 * 0.17 * 0.17, 0.5 + 1e-9, 1e3, {mult.data(), dens.data()}, {state.data()}};
+  ScalarOnly<Flagged> b;
+  static_cast<Flagged&>(b) = Flagged{1e-3, 3 * 0.17 * 0.17, 0.5 + 1e-9, 1e3, {mult.data(), dens.data()}, {state.data()}};
   run_pair<double>(a, b, CollisionModel::trt, 400, 1e-12);
 }
 

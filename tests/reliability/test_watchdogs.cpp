@@ -131,6 +131,18 @@ TEST(Watchdogs, FreeSurfaceTauClamp) {
   expect_trip(t, dir / "clamp", {"tau was clamped in", "watchdog.max_clamped_share = 0.05", "rheology.tau_max"}, "free_surface/fill");
 }
 
+// Tau clamp on the free surface with the Newtonian fluid and LES (the main job's relaxation): the
+// Smagorinsky provider's register form records its state bytes too (issue 21), so a tau_max just
+// above the water's tau_0 (0.5000025 here) clamps the sheared cells and the watchdog trips.
+TEST(Watchdogs, FreeSurfaceNewtonianLesTauClamp) {
+  const auto dir = fresh_dir("watchdog_fs_les_clamp");
+  const std::string text = free_surface_scene("0.3", "6.0", "0.005", "[rheology]\ntau_max = 0.5001\n"
+                                                                    "[watchdog]\nmax_clamped_share = 0.05\n");
+  const Trip t = run_to_trip(dir, "clamp", text);
+  expect_trip(t, dir / "clamp", {"tau was clamped in", "watchdog.max_clamped_share = 0.05", "rheology.tau_max"}, "free_surface/fill");
+  fs::remove_all(dir);
+}
+
 TEST(Watchdogs, CoupledLatticeSpeed) {
   const auto dir = fresh_dir("wd_coupled_speed");
   std::string text = coupled_scene("0.6");
