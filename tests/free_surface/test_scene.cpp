@@ -44,4 +44,8 @@ TEST(DamBreakScene, BadInputsNameTheKey) {
   EXPECT_NE(error_of("[dam_break]\ncolumn_width = 0.05\ntank_length = 0.06\n[fluid]\n[time]\n[reference]\n").find("dam_break.tank_length"),
             std::string::npos);
   EXPECT_NE(error_of(kMinimal + "[turbulence]\nmodel = \"les\"\n").find("turbulence.model"), std::string::npos);
+  // the clamp of tau (session 14): range and order
+  EXPECT_NE(error_of(kMinimal + "[rheology]\ntau_max = 0.4\n").find("rheology.tau_max"), std::string::npos);
+  EXPECT_NE(error_of(kMinimal + "[rheology]\ntau_min = 0.9\ntau_max = 0.8\n").find("rheology.tau_max"), std::string::npos);
+  EXPECT_NE(error_of(kMinimal + "[rheology]\nyield_stress = 1.0\n").find("yield_stress"), std::string::npos);
 }
