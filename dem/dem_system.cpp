@@ -181,9 +181,11 @@ void System::compute_forces_impl(double dt) {
   const std::int64_t n = static_cast<std::int64_t>(p_.size());
   const int nthreads = threads_for(p_.size());
   const int nw = static_cast<int>(walls_.size());
+  // per-thread wall sums, each thread's own cache lines (a stride of 16 entries: 384 and 64 bytes)
+  const std::size_t ws = (static_cast<std::size_t>(nw) + 15) / 16 * 16;
   spill_.resize(nthreads);
-  wall_force_thread_.assign(static_cast<std::size_t>(nthreads) * nw, Vec3{});
-  wall_count_thread_.assign(static_cast<std::size_t>(nthreads) * nw, 0);
+  wall_force_thread_.assign(static_cast<std::size_t>(nthreads) * ws, Vec3{});
+  wall_count_thread_.assign(static_cast<std::size_t>(nthreads) * ws, 0);
   contacts_thread_.assign(nthreads, 0);
   wall_on_.resize(nw);
   for (int k = 0; k < nw; ++k) wall_on_[k] = walls_[k].active_at(t_) ? 1 : 0;
@@ -237,10 +239,12 @@ void System::compute_forces_impl(double dt) {
   {
     const int t = omp_get_thread_num();
     const std::int64_t lo = bnd[t], hi = bnd[t + 1];
-    std::vector<Spill>& spill = spill_[t];
+    // grown as a local vector and moved back before the barrier (the vectors of spill_ share cache
+    // lines: grown in place, both threads would write one line on every push)
+    std::vector<Spill> spill = std::move(spill_[t]);
     spill.clear();
-    Vec3* wf = wall_force_thread_.data() + static_cast<std::size_t>(t) * nw;
-    int* wc = wall_count_thread_.data() + static_cast<std::size_t>(t) * nw;
+    Vec3* wf = wall_force_thread_.data() + static_cast<std::size_t>(t) * ws;
+    int* wc = wall_count_thread_.data() + static_cast<std::size_t>(t) * ws;
     std::size_t ncontact = 0;
     for (std::int64_t i = lo; i < hi; ++i) {
       F[i] = mass[i] * g;
@@ -350,6 +354,7 @@ void System::compute_forces_impl(double dt) {
       FNM[i] = std::max(FNM[i], fmi);
     }
     contacts_thread_[t] = ncontact;
+    spill_[t] = std::move(spill);
 #pragma omp barrier
     for (int s = 0; s < nthreads; ++s) {
       for (const Spill& sp : spill_[s]) {
@@ -368,8 +373,8 @@ void System::compute_forces_impl(double dt) {
     Vec3 s{};
     int c = 0;
     for (int t = 0; t < nthreads; ++t) {
-      s += wall_force_thread_[static_cast<std::size_t>(t) * nw + k];
-      c += wall_count_thread_[static_cast<std::size_t>(t) * nw + k];
+      s += wall_force_thread_[static_cast<std::size_t>(t) * ws + k];
+      c += wall_count_thread_[static_cast<std::size_t>(t) * ws + k];
     }
     walls_[k].force = s;
     walls_[k].contacts = c;

@@ -32,11 +32,15 @@ struct OrderedCollect {
 #pragma omp parallel num_threads(maxt)
     {
       const int t = omp_get_thread_num(), nt = omp_get_num_threads();
-      auto& mine = parts[std::size_t(t)];
-      mine.clear();
+      // grown as a local vector, moved back before the barrier: the vectors in `parts` share cache
+      // lines, and growing them in place has both threads write one line on every push
+      std::vector<T> grow = std::move(parts[std::size_t(t)]);
+      grow.clear();
       const std::size_t k0 = n * std::size_t(t) / std::size_t(nt), k1 = n * std::size_t(t + 1) / std::size_t(nt);
       for (std::size_t k = k0; k < k1; ++k)
-        if (keep(k)) mine.push_back(value(k));
+        if (keep(k)) grow.push_back(value(k));
+      parts[std::size_t(t)] = std::move(grow);
+      const auto& mine = parts[std::size_t(t)];
 #pragma omp barrier
 #pragma omp single
       {

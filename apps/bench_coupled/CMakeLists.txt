@@ -2,4 +2,4 @@
 # alone and the plain core, in one run (issue 22). Prints, asserts nothing.
 add_executable(bench_coupled main.cpp)
 target_compile_definitions(bench_coupled PRIVATE DEBRIS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(bench_coupled PRIVATE debris_coupling debris_flags)
+target_link_libraries(bench_coupled PRIVATE debris_coupling debris_io debris_flags)

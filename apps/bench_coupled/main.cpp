@@ -8,18 +8,22 @@
 // each thread count is timed over `steps` fluid steps of the same run, in the order 2, 1, 2 (the
 // two 2-thread rounds show the drift of the state and of the machine). Per-cell figures are per
 // active (liquid + interface) cell, the work the free surface does.
+// DEBRIS_BENCH_WARM_DIR=dir: the warmed states are kept in dir as checkpoints and restored by the
+// next run with the same scene, case, grain scale, warm_s and threading (a late window in seconds).
 #include <omp.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <string>
 #include <vector>
 
 #include "apps/bench_lbm/load_average.hpp"
 #include "coupling/scene.hpp"
 #include "coupling/simulation.hpp"
+#include "io/checkpoint.hpp"
 #include "lbm/fluid_solver.hpp"
 
 using clk = std::chrono::steady_clock;
@@ -66,10 +70,26 @@ Round time_round(coupling::Simulation& sim, int threads, int steps) {
   return r;
 }
 
-void warm(coupling::Simulation& sim, double t_end) {
+// Advances the scene to t_end; with DEBRIS_BENCH_WARM_DIR set, the warmed state is kept there as a
+// checkpoint named by `key` and restored by the next run (a late window, e.g. warm_s = 2.5, then
+// costs seconds instead of minutes; the checkpoint continues bit for bit: coupling/checkpoint.hpp).
+void warm(coupling::Simulation& sim, double t_end, const std::string& key) {
   const auto t0 = clk::now();
+  const char* dir = std::getenv("DEBRIS_BENCH_WARM_DIR");
+  const std::string file = dir ? std::string(dir) + "/" + key + ".h5" : std::string();
+  if (dir && std::filesystem::exists(file)) {
+    sim.restore_state(io::CheckpointReader(file));
+    std::printf("  restored t = %.3f s from %s\n", sim.time(), file.c_str());
+    return;
+  }
   while (sim.time() < t_end) sim.step();
   std::printf("  warmed to t = %.3f s in %.1f s (%ld steps)\n", sim.time(), seconds_since(t0), sim.steps_done());
+  if (dir) {
+    std::filesystem::create_directories(dir);
+    io::CheckpointWriter w(file);
+    sim.save_state(w);
+    w.commit();
+  }
 }
 
 // The plain core (TRT, constant tau, double, periodic cube) over about `cells` cells: s per cell-update.
@@ -96,12 +116,14 @@ void bench_scene(const std::string& path, int case_id, double grain_scale, doubl
               s.particles.packing == "table2" ? (", Table 2 case " + std::to_string(case_id) + " x" + std::to_string(grain_scale)).c_str() : "",
               s.parallel.always ? "always" : "by_size");
   const int max_threads = omp_get_max_threads();
+  const std::string key = std::filesystem::path(path).stem().string() + "_case" + std::to_string(case_id) + "_x" +
+                          std::to_string(grain_scale) + "_t" + std::to_string(warm_s) + (always ? "_always" : "");
   std::vector<Round> coupled;
   {
     coupling::Simulation sim(s);
     std::printf("  coupled: %s; dx = %g m, dt = %g s, DEM dt %g s\n", sim.packing_report().c_str(), sim.units().dx(), sim.units().dt(),
                 sim.dem_dt());
-    warm(sim, warm_s);
+    warm(sim, warm_s, key);
     for (int t : {max_threads, 1, max_threads}) coupled.push_back(time_round(sim, t, steps));
   }
   // The free surface alone: the same scene, liquid boxes and walls, without particles or fines.
@@ -112,7 +134,7 @@ void bench_scene(const std::string& path, int case_id, double grain_scale, doubl
   std::vector<Round> alone;
   {
     coupling::Simulation sim(w);
-    warm(sim, warm_s);
+    warm(sim, warm_s, key + "_alone");
     for (int t : {max_threads, 1, max_threads}) alone.push_back(time_round(sim, t, steps));
   }
   std::printf("\n  stage [ms per fluid step]   ");

@@ -70,7 +70,9 @@ void PsmCouplerOf<S>::build(const dem::Particles& p) {
 #pragma omp parallel num_threads(nthreads) if (np > prm_.parallel.coverage_spheres)
   {
     const int t = omp_get_thread_num(), nt = omp_get_num_threads();
-    auto& L = local_[t];
+    // the list grows in a local vector: grown in place, the per-thread vectors (whose headers share
+    // cache lines) made both threads write one line on every push (no speed-up from 1 to 2 threads)
+    std::vector<Contribution> L = std::move(local_[std::size_t(t)]);
     L.clear();
     const std::size_t i0 = np * std::size_t(t) / std::size_t(nt), i1 = np * std::size_t(t + 1) / std::size_t(nt);
     for (std::size_t i = i0; i < i1; ++i) {
@@ -144,6 +146,7 @@ void PsmCouplerOf<S>::build(const dem::Particles& p) {
     }
     // counts per particle of this block, then this thread's list at its offset in contrib_
     for (std::size_t i = i0; i < i1; ++i) pstart_[i + 1] = (i + 1 < i1 ? pstart_[i + 2] : L.size()) - pstart_[i + 1];
+    local_[std::size_t(t)] = std::move(L);
 #pragma omp barrier
 #pragma omp single
     {
@@ -151,7 +154,8 @@ void PsmCouplerOf<S>::build(const dem::Particles& p) {
       for (int s = 0; s < nt; ++s) local_offset_[std::size_t(s) + 1] = local_offset_[std::size_t(s)] + local_[std::size_t(s)].size();
       contrib_.resize(local_offset_[std::size_t(nt)]);  // (no clear: a vector that keeps its size initialises nothing)
     }
-    std::copy(L.begin(), L.end(), contrib_.begin() + std::ptrdiff_t(local_offset_[std::size_t(t)]));
+    const auto& mine = local_[std::size_t(t)];
+    std::copy(mine.begin(), mine.end(), contrib_.begin() + std::ptrdiff_t(local_offset_[std::size_t(t)]));
   }
   for (std::size_t i = 0; i < np; ++i) pstart_[i + 1] += pstart_[i];
 

@@ -46,7 +46,7 @@ inline bool any_byte_set(const std::uint8_t* p, int n) {
 // stores touch the n cells only. walls: links from wall cells (flags & wall_bit) are bounced back
 // (half-way). stream: the populations
 // of a whole register go out with non-temporal stores (out[i] + cell aligned to simd::bytes).
-// Liquid cells covered by particles (covered = true; whole registers whose slots are consecutive):
+// Liquid cells covered by particles (covered = true; n cells whose slots are consecutive):
 // the cell update with the solid term (lbm/psm/solid_term.hpp), the solid moments read from and
 // q = beta rho, m = beta rho u - F written to the coverage's slot arrays from `slot` on, as the
 // scalar general path does for a liquid cell (fluid share 1).
@@ -91,7 +91,7 @@ template <bool walls, bool stream, bool covered, class T, class Col, class Rates
     if constexpr (covered) {
       psm::SolidTerm<V> solid = cs->arrays->template load<V>(cs->slot);
       const CellMoments<V> m = update_cell(s, cell, col, rates, force, solid);
-      cs->arrays->store(cs->slot, solid.beta, m.rho, m.u, m.F);
+      cs->arrays->store_lanes(cs->slot, n, solid.beta, m.rho, m.u, m.F);
       return m;
     } else {
       return update_cell(s, cell, col, rates, force);

@@ -90,11 +90,13 @@ struct SolidCoverageOf {
     }
   }
 
-  // Grows the per-slot arrays to hold n slots (amortised: capacity is kept between steps).
+  // Grows the per-slot arrays to hold n slots (amortised: capacity is kept between steps), with at
+  // least kPad slots past the last: a kernel's partial register loads a register's width of slots.
+  static constexpr std::size_t kPad = 64;
   void resize(std::size_t n) {
     slots = n;
-    if (E.size() >= n) return;
-    const std::size_t cap = n + n / 2 + 64;
+    if (E.size() >= n + kPad) return;
+    const std::size_t cap = n + n / 2 + kPad;
     E.resize(cap);
     q.resize(cap);
     for (auto& a : EU) a.resize(cap);

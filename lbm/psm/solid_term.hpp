@@ -131,6 +131,15 @@ struct SlotArrays {
     store_slots(out4[0] + slot, q);
     for (int a = 0; a < 3; ++a) store_slots(out4[1 + a] + slot, q * u[a] - F[a]);
   }
+  // The same for the first n lanes of a register only (a partial register: the slots past n are
+  // other cells').
+  template <class U>
+  [[gnu::always_inline]] inline void store_lanes(std::size_t slot, int n, U beta, U rho, const U* u, const U* F) const {
+    if (n == U::width) return store(slot, beta, rho, u, F);
+    const U q = beta * rho;
+    q.store_first(out4[0] + slot, n);
+    for (int a = 0; a < 3; ++a) (q * u[a] - F[a]).store_first(out4[1 + a] + slot, n);
+  }
   // The same weighted by the cell's fluid share phi (free-surface interface cells).
   template <class U>
   [[gnu::always_inline]] inline void store(std::size_t slot, U beta, U rho, const U* u, const U* F, U phi) const {

@@ -6,8 +6,9 @@
 // form (ConstantOmega, SmagorinskyOmega with or without state bytes) are compared with providers of
 // the same physics that have none (FieldOmega holding the same rate, SmagorinskyOmega with its
 // register form hidden): the same flags in every cell and the same mass and populations to
-// round-off, and with state bytes the same byte in every active cell (whole registers write the
-// bytes of all their lanes; partial registers go cell by cell).
+// round-off, and with state bytes the same byte in every active cell (a register writes the bytes
+// of all its lanes: a partial one takes the register form only when its window lies within the
+// span, whose later cells overwrite the bytes past it; at a span's end it goes cell by cell).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -276,6 +277,36 @@ psm::SolidCoverage make_coverage(const Grid& g) {
 
 }  // namespace
 
+// Runs a (register path) and b (scalar path) 200 steps with the same coverage attached; the same
+// flags, mass and populations, and the same slot outputs, to round-off.
+template <class A, class B>
+void run_covered_pair(A& a, B& b, psm::Weighting weighting) {
+  psm::SolidCoverage ca = make_coverage(a.grid()), cb = make_coverage(b.grid());
+  ca.weighting = cb.weighting = weighting;
+  a.attach_coverage(&ca);
+  b.attach_coverage(&cb);
+  start(a);
+  start(b);
+  double qmax = 0.0, dq = 0.0;
+  for (int k = 0; k < 200; ++k) {
+    a.step();
+    b.step();
+    for (std::size_t s = 0; s < ca.slots; ++s) {
+      qmax = std::max(qmax, std::fabs(ca.q[s]));
+      dq = std::max(dq, std::fabs(ca.q[s] - cb.q[s]));
+      for (int d = 0; d < 3; ++d) dq = std::max(dq, std::fabs(ca.m[d][s] - cb.m[d][s]));
+    }
+  }
+  a.attach_coverage(nullptr);
+  b.attach_coverage(nullptr);
+  const Diff d = compare(a, b);
+  EXPECT_EQ(d.flag_mismatch, 0u);
+  EXPECT_LT(d.mass, 1e-12);
+  EXPECT_LT(d.population, 1e-12);
+  EXPECT_GT(qmax, 0.01) << "covered cells must have been updated with the solid term";
+  EXPECT_LT(dq, 1e-12) << "the particles' momentum exchange outputs";
+}
+
 TEST(FreeSurfaceRegisterPath, CoveredLiquidCellsEqualScalarPathDouble) {
   // covered liquid cells take the PSM collision in registers; the scalar path does them one by one
   const int n = box().grid().cells();
@@ -283,27 +314,36 @@ TEST(FreeSurfaceRegisterPath, CoveredLiquidCellsEqualScalarPathDouble) {
   for (auto weighting : {psm::Weighting::solid_fraction, psm::Weighting::noble_torczynski}) {
     FreeSurfaceSolver<double, ConstantOmega<double>> a(box(), params(CollisionModel::trt), {1.0 / 0.52});
     FreeSurfaceSolver<double, FieldOmega<double>> b(box(), params(CollisionModel::trt), {omega.data()});
-    psm::SolidCoverage ca = make_coverage(a.grid()), cb = make_coverage(b.grid());
-    ca.weighting = cb.weighting = weighting;
-    a.attach_coverage(&ca);
-    b.attach_coverage(&cb);
-    start(a);
-    start(b);
-    double qmax = 0.0, dq = 0.0;
-    for (int k = 0; k < 200; ++k) {
-      a.step();
-      b.step();
-      for (std::size_t s = 0; s < ca.slots; ++s) {
-        qmax = std::max(qmax, std::fabs(ca.q[s]));
-        dq = std::max(dq, std::fabs(ca.q[s] - cb.q[s]));
-        for (int d = 0; d < 3; ++d) dq = std::max(dq, std::fabs(ca.m[d][s] - cb.m[d][s]));
-      }
-    }
-    const Diff d = compare(a, b);
-    EXPECT_EQ(d.flag_mismatch, 0u);
-    EXPECT_LT(d.mass, 1e-12);
-    EXPECT_LT(d.population, 1e-12);
-    EXPECT_GT(qmax, 0.01) << "covered cells must have been updated with the solid term";
-    EXPECT_LT(dq, 1e-12) << "the particles' momentum exchange outputs";
+    run_covered_pair(a, b, weighting);
   }
+}
+
+TEST(FreeSurfaceRegisterPath, CoveredLiquidCellsWithStateBytesEqualScalarPathDouble) {
+  // Smagorinsky with state bytes on covered cells: the covered runs of 18 cells end in partial
+  // registers (18 = 2 x 8 + 2 with AVX-512, 4 x 4 + 2 with AVX), which take the register form when
+  // the register's window lies within the span; their lanes past the run write state bytes that
+  // the cells after them overwrite. Every active cell's byte must equal the scalar path's.
+  const int n = box().grid().cells();
+  std::vector<std::uint8_t> sa(n, 0), sb(n, 0);
+  using Les = SmagorinskyOmega<double, rheology::UniformCells<double>, rheology::CellFlags>;
+  const Les a{1e-4 / 3.0, 3 * 0.17 * 0.17, 0.5 + 1e-9, 0.5 + 1.5e-3, {}, {sa.data()}};
+  ScalarOnly<Les> b;
+  static_cast<Les&>(b) = Les{1e-4 / 3.0, 3 * 0.17 * 0.17, 0.5 + 1e-9, 0.5 + 1.5e-3, {}, {sb.data()}};
+  FreeSurfaceSolver<double, Les> ra(box(), params(CollisionModel::trt), a);
+  FreeSurfaceSolver<double, ScalarOnly<Les>> rb(box(), params(CollisionModel::trt), b);
+  run_covered_pair(ra, rb, psm::Weighting::solid_fraction);
+  std::size_t active = 0, clamped = 0, differ = 0;
+  const Grid& g = ra.grid();
+  for (int z = 1; z <= nz; ++z)
+    for (int y = 1; y <= ny; ++y)
+      for (int x = 1; x <= nx; ++x) {
+        const std::size_t c = g.index(x, y, z);
+        if (!(ra.flag(c) & (fs::kLiquid | fs::kInterface))) continue;
+        ++active;
+        clamped += (sa[c] & rheology::kClampedHigh) != 0;
+        differ += sa[c] != sb[c];
+      }
+  EXPECT_EQ(differ, 0u) << "of " << active << " active cells";
+  EXPECT_GT(clamped, active / 20) << "the scene must clamp for the comparison to mean anything";
+  EXPECT_LT(clamped, active) << "and not everywhere";
 }
