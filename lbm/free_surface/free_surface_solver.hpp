@@ -706,6 +706,19 @@ void FreeSurfaceSolver<T, Relax>::kernel(const Col& col) {
                 continue;
               }
             }
+            if (k1 == k) {  // interface cells covered by particles, consecutive slots: the same with the solid term
+              while (k1 < len && flags[base + k1] == (fs::kInterface | fs::kSolid)) ++k1;
+              const std::size_t whole = (k1 - k) / W * W;
+              const std::size_t run = (whole == k1 - k || window_in_span(base + k + whole)) ? k1 - k : whole;
+              if (run >= kInterfaceRun && slot_[base + k + run - 1] - slot_[base + k] == run - 1) {
+                const fs::InterfaceInputs iface{flags, fill, mass, rho_p, u_p, axis, p_.rho_gas, p_.gravity.data(), use_normal, datum};
+                for (const std::size_t e = k + run; k < e; k += std::min(W, e - k)) {
+                  const fs::CoveredSlots<T> cs{&slots, slot_[base + k]};
+                  fs::interface_register<true>(in, out, off, base + k, int(std::min(W, e - k)), iface, col_t, rates, gravity, &cs);
+                }
+                continue;
+              }
+            }
           }
         } else {
           while (k1 < len && flags[base + k1] == fs::kLiquid && !near_wall[base + k1]) ++k1;

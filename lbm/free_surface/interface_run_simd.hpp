@@ -12,15 +12,18 @@
 //        normal (datum);
 //   (1c) the cell update with gravity as the body force (lbm/cell_update.hpp), the relaxation
 //        provider in its register form.
-// Only for interface cells not covered by particles (flags exactly kInterface) and providers with a
-// register form; the solver takes it for runs of a few cells or more (the top layer of a sheet),
-// single cells (the ends of rows) stay on the scalar path.
+// Only for providers with a register form; the solver takes it for runs of a few cells or more (the
+// top layer of a sheet), single cells (the ends of rows) stay on the scalar path. Interface cells
+// covered by particles (covered = true, n cells with consecutive slots): the cell update with the
+// solid term, its outputs q, m weighted by the fluid share phi = clamp(eps, 0, 1), as the scalar
+// general path does.
 #include <cstddef>
 #include <cstdint>
 
 #include "lbm/cell_update.hpp"
 #include "lbm/d3q19.hpp"
 #include "lbm/free_surface/cell_flags.hpp"
+#include "lbm/free_surface/liquid_run_simd.hpp"
 #include "lbm/simd.hpp"
 
 namespace lbm::fs {
@@ -38,10 +41,11 @@ struct InterfaceInputs {
   bool normal_rule, datum;
 };
 
-template <class Col, class Rates, class Force>
+template <bool covered = false, class Col, class Rates, class Force>
 [[gnu::flatten]] inline void interface_register(const double* const* in, double* const* out, const std::ptrdiff_t* off,
                                                 std::size_t cell, int n, const InterfaceInputs& a, const Col& col,
-                                                const Rates& rates, const Force& force) {
+                                                const Rates& rates, const Force& force,
+                                                const CoveredSlots<double>* cs = nullptr) {
   using namespace d3q19;
   using V = simd::Vec<double>;
   const V one(1.0), zero(0.0);
@@ -90,7 +94,16 @@ template <class Col, class Rates, class Force>
     }
   });
   (V::load(a.mass + cell) + dm).store_first(a.mass + cell, n);
-  const CellMoments<V> cm = update_cell(s, cell, col, rates, force);  // (1c), lbm/cell_update.hpp
+  const CellMoments<V> cm = [&]() __attribute__((always_inline)) {  // (1c), lbm/cell_update.hpp
+    if constexpr (covered) {
+      psm::SolidTerm<V> solid = cs->arrays->template load<V>(cs->slot);
+      const CellMoments<V> m = update_cell(s, cell, col, rates, force, solid);
+      cs->arrays->store_lanes(cs->slot, n, solid.beta, m.rho, m.u, m.F, simd::clamp(ex, zero, one));
+      return m;
+    } else {
+      return update_cell(s, cell, col, rates, force);
+    }
+  }();
   for_q<Q>([&](auto i) __attribute__((always_inline)) { s[i].store_first(out[i] + cell, n); });
   cm.rho.store_first(a.rho + cell, n);
   for (int d = 0; d < 3; ++d) cm.u[d].store_first(a.u[d] + cell, n);

@@ -147,6 +147,13 @@ struct SlotArrays {
     store_slots(out4[0] + slot, phi * q);
     for (int a = 0; a < 3; ++a) store_slots(out4[1 + a] + slot, phi * (q * u[a] - F[a]));
   }
+  template <class U>
+  [[gnu::always_inline]] inline void store_lanes(std::size_t slot, int n, U beta, U rho, const U* u, const U* F, U phi) const {
+    if (n == U::width) return store(slot, beta, rho, u, F, phi);
+    const U q = beta * rho;
+    (phi * q).store_first(out4[0] + slot, n);
+    for (int a = 0; a < 3; ++a) (phi * (q * u[a] - F[a])).store_first(out4[1 + a] + slot, n);
+  }
 };
 
 }  // namespace lbm::psm

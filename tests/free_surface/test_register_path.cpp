@@ -253,15 +253,16 @@ TEST(FreeSurfaceRegisterPath, SmagorinskyPerCellFieldsEqualsScalarPathDouble) {
 
 namespace {
 
-// A coverage over the lower part of the column (x 3..20, z 1..12, every y): solid fraction
-// 0.05..0.65 varying from cell to cell, the solid moving at u_s = (0.01, 0, -0.005).
-psm::SolidCoverage make_coverage(const Grid& g) {
+// A coverage of the box x0..x0+len-1, z0..z1, every y (default: the lower part of the column, x
+// 3..20, z 1..12): solid fraction 0.05..0.65 varying from cell to cell, the solid moving at
+// u_s = (0.01, 0, -0.005).
+psm::SolidCoverage make_coverage(const Grid& g, int x0 = 3, std::uint32_t len = 18, int z0 = 1, int z1 = 12) {
   psm::SolidCoverage cov;
   std::uint32_t slot = 0;
-  for (int z = 1; z <= 12; ++z)
+  for (int z = z0; z <= z1; ++z)
     for (int y = 1; y <= ny; ++y) {
-      cov.covered.push_back({g.index(3, y, z), 18, slot});
-      slot += 18;
+      cov.covered.push_back({g.index(x0, y, z), len, slot});
+      slot += len;
     }
   cov.resize(slot);
   const double us[3] = {0.01, 0.0, -0.005};
@@ -280,8 +281,7 @@ psm::SolidCoverage make_coverage(const Grid& g) {
 // Runs a (register path) and b (scalar path) 200 steps with the same coverage attached; the same
 // flags, mass and populations, and the same slot outputs, to round-off.
 template <class A, class B>
-void run_covered_pair(A& a, B& b, psm::Weighting weighting) {
-  psm::SolidCoverage ca = make_coverage(a.grid()), cb = make_coverage(b.grid());
+void run_covered_pair(A& a, B& b, psm::Weighting weighting, psm::SolidCoverage ca, psm::SolidCoverage cb) {
   ca.weighting = cb.weighting = weighting;
   a.attach_coverage(&ca);
   b.attach_coverage(&cb);
@@ -314,8 +314,23 @@ TEST(FreeSurfaceRegisterPath, CoveredLiquidCellsEqualScalarPathDouble) {
   for (auto weighting : {psm::Weighting::solid_fraction, psm::Weighting::noble_torczynski}) {
     FreeSurfaceSolver<double, ConstantOmega<double>> a(box(), params(CollisionModel::trt), {1.0 / 0.52});
     FreeSurfaceSolver<double, FieldOmega<double>> b(box(), params(CollisionModel::trt), {omega.data()});
-    run_covered_pair(a, b, weighting);
+    run_covered_pair(a, b, weighting, make_coverage(a.grid()), make_coverage(b.grid()));
   }
+}
+
+TEST(FreeSurfaceRegisterPath, CoveredInterfaceCellsEqualScalarPathDouble) {
+  // the coverage over the column's top (x 1..20, z 14..20): its surface layer is runs of covered
+  // interface cells, updated in registers with the solid term and the fluid share phi
+  const int n = box().grid().cells();
+  std::vector<double> omega(n, 1.0 / 0.52);
+  for (bool normal_rule : {false, true}) {
+    reconstruction = normal_rule ? fs::Reconstruction::gas_and_normal : fs::Reconstruction::gas_links;
+    FreeSurfaceSolver<double, ConstantOmega<double>> a(box(), params(CollisionModel::trt), {1.0 / 0.52});
+    FreeSurfaceSolver<double, FieldOmega<double>> b(box(), params(CollisionModel::trt), {omega.data()});
+    run_covered_pair(a, b, psm::Weighting::solid_fraction, make_coverage(a.grid(), 1, 20, 14, 20),
+                     make_coverage(b.grid(), 1, 20, 14, 20));
+  }
+  reconstruction = fs::Reconstruction::gas_links;
 }
 
 TEST(FreeSurfaceRegisterPath, CoveredLiquidCellsWithStateBytesEqualScalarPathDouble) {
@@ -331,7 +346,7 @@ TEST(FreeSurfaceRegisterPath, CoveredLiquidCellsWithStateBytesEqualScalarPathDou
   static_cast<Les&>(b) = Les{1e-4 / 3.0, 3 * 0.17 * 0.17, 0.5 + 1e-9, 0.5 + 1.5e-3, {}, {sb.data()}};
   FreeSurfaceSolver<double, Les> ra(box(), params(CollisionModel::trt), a);
   FreeSurfaceSolver<double, ScalarOnly<Les>> rb(box(), params(CollisionModel::trt), b);
-  run_covered_pair(ra, rb, psm::Weighting::solid_fraction);
+  run_covered_pair(ra, rb, psm::Weighting::solid_fraction, make_coverage(ra.grid()), make_coverage(rb.grid()));
   std::size_t active = 0, clamped = 0, differ = 0;
   const Grid& g = ra.grid();
   for (int z = 1; z <= nz; ++z)
