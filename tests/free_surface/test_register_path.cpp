@@ -196,16 +196,54 @@ TEST(FreeSurfaceRegisterPath, SmagorinskyEqualsScalarPathDouble) {
 // State bytes from the register form (issue 21: clamp counts from every path): with tau_max just
 // above tau_0 the sheared cells clamp; the register path writes the same byte in every active cell
 // as the scalar path, and no byte outside them.
+namespace {
+
+using Les = SmagorinskyOmega<double, rheology::UniformCells<double>, rheology::CellFlags>;
+// LES with tau_max just above tau_0 (the sheared cells clamp), its state bytes into `state`.
+Les clamping_les(std::uint8_t* state) { return Les{1e-4 / 3.0, 3 * 0.17 * 0.17, 0.5 + 1e-9, 0.5 + 1.5e-3, {}, {state}}; }
+ScalarOnly<Les> clamping_les_scalar(std::uint8_t* state) {
+  ScalarOnly<Les> b;
+  static_cast<Les&>(b) = clamping_les(state);
+  return b;
+}
+
+// The state bytes of two runs over the cells of `ra`: the active cells' (and how many clamped
+// high), and those outside them, which differ when a register wrote lanes past its cells.
+struct StateBytes {
+  std::size_t active = 0, clamped = 0, differ = 0, outside = 0;
+};
+template <class A>
+StateBytes compare_state_bytes(const A& ra, const std::vector<std::uint8_t>& sa, const std::vector<std::uint8_t>& sb) {
+  StateBytes r;
+  const Grid& g = ra.grid();
+  for (int z = 1; z <= nz; ++z)
+    for (int y = 1; y <= ny; ++y)
+      for (int x = 1; x <= nx; ++x) {
+        const std::size_t c = g.index(x, y, z);
+        if (!(ra.flag(c) & (fs::kLiquid | fs::kInterface))) {
+          // a gas cell keeps the byte of its last update as a fluid cell in both runs
+          r.outside += sa[c] != sb[c];
+          continue;
+        }
+        ++r.active;
+        r.clamped += (sa[c] & rheology::kClampedHigh) != 0;
+        r.differ += sa[c] != sb[c];
+      }
+  std::printf("state bytes: %zu active cells, %zu clamped high, %zu differ, %zu differ outside\n", r.active, r.clamped,
+              r.differ, r.outside);
+  EXPECT_GT(r.clamped, r.active / 20) << "the scene must clamp for the comparison to mean anything";
+  EXPECT_LT(r.clamped, r.active) << "and not everywhere";
+  return r;
+}
+
+}  // namespace
+
 TEST(FreeSurfaceRegisterPath, SmagorinskyStateBytesEqualScalarPathDouble) {
   const int n = box().grid().cells();
   std::vector<std::uint8_t> sa(n, 0), sb(n, 0);
-  using Les = SmagorinskyOmega<double, rheology::UniformCells<double>, rheology::CellFlags>;
-  const Les a{1e-4 / 3.0, 3 * 0.17 * 0.17, 0.5 + 1e-9, 0.5 + 1.5e-3, {}, {sa.data()}};
-  ScalarOnly<Les> b;
-  static_cast<Les&>(b) = Les{1e-4 / 3.0, 3 * 0.17 * 0.17, 0.5 + 1e-9, 0.5 + 1.5e-3, {}, {sb.data()}};
   static_assert(records_state<Les>::value && !records_state<ScalarOnly<Les>>::value);
-  FreeSurfaceSolver<double, Les> ra(box(), params(CollisionModel::trt), a);
-  FreeSurfaceSolver<double, ScalarOnly<Les>> rb(box(), params(CollisionModel::trt), b);
+  FreeSurfaceSolver<double, Les> ra(box(), params(CollisionModel::trt), clamping_les(sa.data()));
+  FreeSurfaceSolver<double, ScalarOnly<Les>> rb(box(), params(CollisionModel::trt), clamping_les_scalar(sb.data()));
   start(ra);
   start(rb);
   for (int k = 0; k < 200; ++k) {
@@ -215,26 +253,9 @@ TEST(FreeSurfaceRegisterPath, SmagorinskyStateBytesEqualScalarPathDouble) {
   const Diff d = compare(ra, rb);
   EXPECT_EQ(d.flag_mismatch, 0u);
   EXPECT_LT(d.population, 1e-12);
-  std::size_t active = 0, clamped = 0, differ = 0, outside = 0;
-  const Grid& g = ra.grid();
-  for (int z = 1; z <= nz; ++z)
-    for (int y = 1; y <= ny; ++y)
-      for (int x = 1; x <= nx; ++x) {
-        const std::size_t c = g.index(x, y, z);
-        if (!(ra.flag(c) & (fs::kLiquid | fs::kInterface))) {
-          // a gas cell keeps the byte of its last update as a fluid cell in both runs
-          outside += sa[c] != sb[c];
-          continue;
-        }
-        ++active;
-        clamped += (sa[c] & rheology::kClampedHigh) != 0;
-        differ += sa[c] != sb[c];
-      }
-  std::printf("state bytes: %zu active cells, %zu clamped high, %zu differ, %zu differ outside\n", active, clamped, differ, outside);
-  EXPECT_EQ(differ, 0u);
-  EXPECT_EQ(outside, 0u);
-  EXPECT_GT(clamped, active / 20) << "the scene must clamp for the comparison to mean anything";
-  EXPECT_LT(clamped, active) << "and not everywhere";
+  const StateBytes st = compare_state_bytes(ra, sa, sb);
+  EXPECT_EQ(st.differ, 0u);
+  EXPECT_EQ(st.outside, 0u);
 }
 
 TEST(FreeSurfaceRegisterPath, SmagorinskyPerCellFieldsEqualsScalarPathDouble) {
@@ -340,25 +361,8 @@ TEST(FreeSurfaceRegisterPath, CoveredLiquidCellsWithStateBytesEqualScalarPathDou
   // the cells after them overwrite. Every active cell's byte must equal the scalar path's.
   const int n = box().grid().cells();
   std::vector<std::uint8_t> sa(n, 0), sb(n, 0);
-  using Les = SmagorinskyOmega<double, rheology::UniformCells<double>, rheology::CellFlags>;
-  const Les a{1e-4 / 3.0, 3 * 0.17 * 0.17, 0.5 + 1e-9, 0.5 + 1.5e-3, {}, {sa.data()}};
-  ScalarOnly<Les> b;
-  static_cast<Les&>(b) = Les{1e-4 / 3.0, 3 * 0.17 * 0.17, 0.5 + 1e-9, 0.5 + 1.5e-3, {}, {sb.data()}};
-  FreeSurfaceSolver<double, Les> ra(box(), params(CollisionModel::trt), a);
-  FreeSurfaceSolver<double, ScalarOnly<Les>> rb(box(), params(CollisionModel::trt), b);
+  FreeSurfaceSolver<double, Les> ra(box(), params(CollisionModel::trt), clamping_les(sa.data()));
+  FreeSurfaceSolver<double, ScalarOnly<Les>> rb(box(), params(CollisionModel::trt), clamping_les_scalar(sb.data()));
   run_covered_pair(ra, rb, psm::Weighting::solid_fraction, make_coverage(ra.grid()), make_coverage(rb.grid()));
-  std::size_t active = 0, clamped = 0, differ = 0;
-  const Grid& g = ra.grid();
-  for (int z = 1; z <= nz; ++z)
-    for (int y = 1; y <= ny; ++y)
-      for (int x = 1; x <= nx; ++x) {
-        const std::size_t c = g.index(x, y, z);
-        if (!(ra.flag(c) & (fs::kLiquid | fs::kInterface))) continue;
-        ++active;
-        clamped += (sa[c] & rheology::kClampedHigh) != 0;
-        differ += sa[c] != sb[c];
-      }
-  EXPECT_EQ(differ, 0u) << "of " << active << " active cells";
-  EXPECT_GT(clamped, active / 20) << "the scene must clamp for the comparison to mean anything";
-  EXPECT_LT(clamped, active) << "and not everywhere";
+  EXPECT_EQ(compare_state_bytes(ra, sa, sb).differ, 0u);
 }
