@@ -17,11 +17,14 @@ class FluidCellCheck {
  public:
   static constexpr double kMaxLatticeSpeed = 0.3;
   // true when the cell (lattice density rho, squared lattice speed s2) is sane and may be summed
-  bool ok(double rho, double s2, int x, int y, int z) {
+  // (fill: the cell's liquid fill, named in the error: a nearly empty interface cell is a
+  // different defect from a fast liquid)
+  bool ok(double rho, double s2, int x, int y, int z, double fill = 1.0) {
     if (std::isfinite(rho) && std::isfinite(s2) && rho > 0 && s2 <= kMaxLatticeSpeed * kMaxLatticeSpeed) return true;
     if (!bad_++) {
       where_ = {x, y, z};
       value_ = std::isfinite(rho) && rho > 0 ? std::sqrt(s2) : rho;
+      fill_ = fill;
     }
     return false;
   }
@@ -31,7 +34,7 @@ class FluidCellCheck {
     std::ostringstream o;
     o << "watchdog: step " << step << ", t = " << time << " s: " << bad_ << " " << cells
       << " non-finite, non-positive density or lattice speed > " << kMaxLatticeSpeed << "; first at cell (" << where_[0]
-      << "," << where_[1] << "," << where_[2] << ") value " << value_
+      << "," << where_[1] << "," << where_[2] << ") value " << value_ << " (fill " << fill_ << ")"
       << ". Likely cause: the flow is faster than time.max_velocity assumed (lower lattice_velocity or dt) or under-resolved "
          "shear (enable effects.turbulence = \"smagorinsky\" or refine dx)";
     throw WatchdogError(o.str());
@@ -41,6 +44,7 @@ class FluidCellCheck {
   std::size_t bad_ = 0;
   std::array<int, 3> where_{0, 0, 0};
   double value_ = 0;
+  double fill_ = 1;
 };
 
 }  // namespace coupling

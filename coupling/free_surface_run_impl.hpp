@@ -125,11 +125,16 @@ struct FreeSurfaceRunT final : Simulation::FluidRun {
       const double rho = solver.density(c);
       const auto u = solver.velocity(c);
       const double s2 = u[0] * u[0] + u[1] * u[1] + u[2] * u[2];
-      if (!check.ok(rho, s2, x, y, z)) return;
-      const double eps = std::clamp(solver.fill(c), 0.0, 1.0);
+      const double fill = solver.fill(c);
+      if (!check.ok(rho, s2, x, y, z, fill)) return;
+      const double eps = std::clamp(fill, 0.0, 1.0);
       ke += 0.5 * rho * eps * s2;
       ux += u[0];
-      umax = std::max(umax, std::sqrt(s2));
+      if (s2 > umax * umax) {
+        umax = std::sqrt(s2);
+        r.max_speed_at = {uc.length_to_si(x - 0.5), uc.length_to_si(y - 0.5), uc.length_to_si(z - 0.5)};
+        r.max_speed_fill = fill;
+      }
       if (eps >= 0.5) front = std::max(front, double(x) - 0.5);
       ++n;
     });
@@ -141,10 +146,9 @@ struct FreeSurfaceRunT final : Simulation::FluidRun {
     r.front_x_liquid = uc.length_to_si(front);
     r.water_volume = (coupled ? coupled->water_volume() : solver.total_mass()) * dv;
     r.wall_forces.resize(nwalls);
-    for (int w = 0; w < nwalls && w < solver.geometry().wall_count(); ++w) {
-      const auto f = solver.wall_force(w);
-      r.wall_forces[w] = {uc.force_to_si(f[0]), uc.force_to_si(f[1]), uc.force_to_si(f[2])};
-    }
+    const auto forces = solver.wall_forces(std::min(nwalls, solver.geometry().wall_count()));  // one pass
+    for (std::size_t w = 0; w < forces.size(); ++w)
+      r.wall_forces[w] = {uc.force_to_si(forces[w][0]), uc.force_to_si(forces[w][1]), uc.force_to_si(forces[w][2])};
     if (coupled && coupled->fines().mode() != fines::Mode::off) {
       const auto st = coupled->fines().stats();
       r.fines_volume = coupled->fines().fines_volume();

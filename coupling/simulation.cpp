@@ -81,7 +81,10 @@ struct Simulation::FluidRunT final : Simulation::FluidRun {
           if (!check.ok(rho, s2, x, y, z)) continue;
           ke += 0.5 * rho * s2;
           ux += u[0];
-          umax = std::max(umax, std::sqrt(s2));
+          if (s2 > umax * umax) {
+            umax = std::sqrt(s2);
+            r.max_speed_at = {uc.length_to_si(x - 0.5), uc.length_to_si(y - 0.5), uc.length_to_si(z - 0.5)};
+          }
           ++n;
         }
     check.throw_if_bad(solver.steps_done(), uc.steps_to_time(double(solver.steps_done())), "cells");

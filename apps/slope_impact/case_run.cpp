@@ -82,6 +82,10 @@ CaseSeries run_case(const scene::Scene& sc, const std::string& out, const RunOpt
       {"water_volume", "m^3", "water in the liquid: the lattice liquid less the solids in it (coupling/water_volume.hpp)"},
       {"kinetic_energy_fluid", "J", "kinetic energy of the liquid"},
       {"kinetic_energy_solid", "J", "kinetic energy of the particles"},
+      {"max_speed", "m/s", "largest speed of a liquid/interface cell"},
+      {"max_speed_x", "m", "x of that cell's centre (channel frame)"},
+      {"max_speed_z", "m", "z of that cell's centre (normal to the bed)"},
+      {"max_speed_fill", "1", "fill of that cell (1 liquid, below 1 interface)"},
       {"wall_time", "s", "wall-clock time since the start"}};
   io::TimeSeriesWriter series(out + "/series.h5", cols, {{"scene", sc.name}, {"case", opt.label}});
   coupling::Progress progress(sc.time.end, sim.has_fluid() ? "MLUPS" : "M particle-steps/s");
@@ -108,7 +112,8 @@ CaseSeries run_case(const scene::Scene& sc, const std::string& out, const RunOpt
     const std::vector<double> row = {r.time, ff, fs, ff + fs, front, r.front_x_liquid, r.front_x, front_bulk, d.mixture(), d.liquid,
                                      d.granular, r.particles, n0 - r.particles, r.broken_volume, r.solid_volume,
                                      r.fines_volume, r.fines_mean_v, r.fines_mean_yield, r.tau_capped, r.mass_error, r.water_volume, r.kinetic_energy,
-                                     r.kinetic_energy_solid, progress.elapsed()};
+                                     r.kinetic_energy_solid, r.max_speed, r.max_speed_at[0], r.max_speed_at[2],
+                                     r.max_speed_fill, progress.elapsed()};
     series.append(row);
     auto push = [](std::vector<double>& v, double a) { v.push_back(a); };
     push(cs.t, r.time); push(cs.f_fluid, ff); push(cs.f_solid, fs); push(cs.f_total, ff + fs);

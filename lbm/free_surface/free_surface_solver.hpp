@@ -187,7 +187,10 @@ class FreeSurfaceSolver {
   // streaming step, by momentum exchange: F = sum_links 2 phi(x) rho_f(x) (f_i(x) - w_i rho_G) c_i
   // (lattice units; rho_f = rho_f/rho_ref of the cell, 1 without per-cell density; phi the fluid
   // share, 1 liquid, eps interface).
-  std::array<double, 3> wall_force(int w) const;
+  std::array<double, 3> wall_force(int w) const { return wall_forces(w + 1)[std::size_t(w)]; }
+  // The same for walls 0 .. count-1 in one pass over the cells next to a wall (each wall's sum in
+  // the order wall_force takes: the same bits).
+  std::vector<std::array<double, 3>> wall_forces(int count) const;
 
   // Calls fn(cell, x, y, z) for every liquid and interface cell (interior coordinates).
   template <class Fn>
@@ -1067,14 +1070,15 @@ FreeSurfaceInvariants FreeSurfaceSolver<T, Relax>::invariants() const {
 }
 
 template <class T, class Relax>
-std::array<double, 3> FreeSurfaceSolver<T, Relax>::wall_force(int wall) const {
+std::vector<std::array<double, 3>> FreeSurfaceSolver<T, Relax>::wall_forces(int count) const {
   using namespace d3q19;
   const Grid& g = grid();
   const int n[3] = {g.nx, g.ny, g.nz};
-  std::array<double, 3> F{0.0, 0.0, 0.0};
+  std::vector<std::array<double, 3>> F(std::size_t(std::max(count, 0)), std::array<double, 3>{0.0, 0.0, 0.0});
   for (const auto& sp : spans_)
     for (std::uint32_t k = 0; k < sp.length; ++k) {
       const std::size_t cell = sp.start + k;
+      if (!near_wall_[cell]) continue;  // no link of this cell ends in a wall (setup)
       const auto x = g.coords(cell);
       // kinematic formulation: rho_f/rho_ref of the cell; an interface cell pushes with the wetted
       // share of its face, its fill (the side-wall hydrostatic force of a 2-cell layer within 4%,
@@ -1090,7 +1094,7 @@ std::array<double, 3> FreeSurfaceSolver<T, Relax>::wall_force(int wall) const {
           std::uint16_t rec = wid;
           if (!geo_.periodic()[d] && (p[d] == 0 || p[d] == n[d] + 1)) rec = geo_.face_wall(Face(2 * d + (p[d] == 0 ? 0 : 1)));
           const bool tangential_at_slip_bed = p_.free_slip_bed && rec == geo_.face_wall(Face::z_min) && d != 2 && p[2] == 0;
-          if (rec == wall && !tangential_at_slip_bed) F[d] += mom * c[i][d];
+          if (rec < count && !tangential_at_slip_bed) F[rec][d] += mom * c[i][d];
         }
         (void)nb;
       }

@@ -61,7 +61,7 @@ Trip run_to_trip(const fs::path& dir, const std::string& name, const std::string
   std::smatch m;
   if (std::regex_search(t.log, m, std::regex("watchdog: step ([0-9]+)"))) t.step = std::stol(m[1]);
   else if (std::regex_search(t.log, m, std::regex("watchdog: t = [^ ]+ s \\(step ([0-9]+)\\)"))) t.step = std::stol(m[1]);
-  if (std::regex_search(t.log, m, std::regex("\\) value (\\S+)\\. Likely"))) t.value = std::strtod(m[1].str().c_str(), nullptr);
+  if (std::regex_search(t.log, m, std::regex("\\) value (\\S+) \\(fill [^)]*\\)\\. Likely"))) t.value = std::strtod(m[1].str().c_str(), nullptr);
   if (fs::exists(dir / name))
     for (const auto& e : fs::directory_iterator(dir / name))
       if (e.path().filename().string().rfind("diagnostic_step_", 0) == 0) t.diagnostic = e.path().string();
