@@ -82,6 +82,7 @@ DemSetup build_dem(const scene::Scene& s) {
   const auto g = s.domain.gravity_vector();
   prm.gravity = {g[0], g[1], g[2]};
   prm.young_scale = s.particles.young_scale;
+  if (s.parallel.dem_particles_per_thread > 0) prm.min_particles_per_thread = int(s.parallel.dem_particles_per_thread);
   if (s.parallel.always) prm.min_particles_per_thread = 1;  // [parallel] threading = "always"
   prm.time_step.expected_impact_speed = s.particles.expected_impact_speed;
   if (s.effects.rolling_friction)

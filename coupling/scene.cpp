@@ -359,6 +359,7 @@ Scene parse_scene(const SceneReader& reader) {
   if (auto c = root.optional_table("checkpoint")) s.checkpoint = parse_checkpoint(*c);
   if (auto par = root.optional_table("parallel")) {
     s.parallel.always = par->choice_or("threading", "by_size", {"by_size", "always"}) == "always";
+    s.parallel.dem_particles_per_thread = par->integer_or("dem_particles_per_thread", 0, 1, 1L << 30);
     par->finish();
   }
   if (s.output.interval == 0.0) s.output.interval = s.time.end / 100.0;

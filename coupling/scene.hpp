@@ -127,6 +127,7 @@ struct Watchdog {
 // on small scenes, so that a test runs the code paths of the main job (tests/threads).
 struct Parallel {
   bool always = false;
+  long dem_particles_per_thread = 0;  // > 0: dem::Parameters::min_particles_per_thread (0: its default)
 };
 
 struct Scene {

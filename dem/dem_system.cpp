@@ -171,21 +171,27 @@ void System::compute_forces(double dt) {
 }
 
 // Force evaluation. Rows (particles) are split into one contiguous block per thread, balanced
-// by work. A thread owns the force/torque of its block: it writes pair reactions on j directly
-// when j is in its block and otherwise appends them to its spill list; after a barrier every
-// thread applies, in thread order, the spills that target its block. Each sum is therefore
-// accumulated in an order fixed by the list and the thread count: no races, no atomics, and
-// bitwise-reproducible runs for a given thread count.
+// by work. A thread owns the force/torque of its block. The sums follow the serial loop's order
+// (rows ascending, each pair's reaction on j > i at row i, a particle's own sum at its row), so
+// they have the same bits on any number of threads:
+//  - a particle that no row of an earlier block touches takes its reactions and its own sum
+//    directly, as the serial loop does;
+//  - reactions on a particle of a later block go to the thread's spill list, and the particles
+//    they reach ("shared": marked when the lists or the blocks change) have all their terms kept
+//    in the thread's replay list, in row order. After a barrier, each thread adds to its shared
+//    particles first the spills of the threads before (the rows before its block, in row order),
+//    then its replay list.
+// Wall loads are summed after the region over the threads' contact lists in row order. No races,
+// no atomics. (dem_system.cpp is compiled without floating-point contraction, CMakeLists.txt: a
+// reaction spelled in two branches, direct and spilled, then rounds alike.)
 template <RollingModel R, bool Impact>
 void System::compute_forces_impl(double dt) {
   const std::int64_t n = static_cast<std::int64_t>(p_.size());
   const int nthreads = threads_for(p_.size());
   const int nw = static_cast<int>(walls_.size());
-  // per-thread wall sums, each thread's own cache lines (a stride of 16 entries: 384 and 64 bytes)
-  const std::size_t ws = (static_cast<std::size_t>(nw) + 15) / 16 * 16;
   spill_.resize(nthreads);
-  wall_force_thread_.assign(static_cast<std::size_t>(nthreads) * ws, Vec3{});
-  wall_count_thread_.assign(static_cast<std::size_t>(nthreads) * ws, 0);
+  replay_.resize(nthreads);
+  wall_hits_.resize(nthreads);
   contacts_thread_.assign(nthreads, 0);
   wall_on_.resize(nw);
   for (int k = 0; k < nw; ++k) wall_on_[k] = walls_[k].active_at(t_) ? 1 : 0;
@@ -194,6 +200,7 @@ void System::compute_forces_impl(double dt) {
   // block boundaries: cost(i) = pair entries + wall entries + 2 per particle before row i
   const ContactList& PL = nl_.pairs;
   const ContactList& WL = nl_.wall_contacts;
+  const std::vector<std::int64_t> prev_block = block_;
   block_.assign(nthreads + 1, n);
   std::int64_t* bnd = block_.data();
   bnd[0] = 0;
@@ -210,6 +217,17 @@ void System::compute_forces_impl(double dt) {
     }
   }
 
+  // shared particles: reached by a pair of a row in an earlier block (fixed while the lists and
+  // the blocks are: recomputed after a rebuild, a compaction or a new split)
+  if (block_ != prev_block || shared_builds_ != nl_.builds || shared_.size() != static_cast<std::size_t>(n)) {
+    shared_.assign(static_cast<std::size_t>(n), 0);
+    for (int t = 0; t + 1 < nthreads; ++t)
+      for (std::int64_t i = bnd[t]; i < bnd[t + 1]; ++i)
+        for (std::uint32_t e = PL.offset[i]; e < PL.offset[i + 1]; ++e)
+          if (PL.other[e] >= bnd[t + 1]) shared_[PL.other[e]] = 1;
+    shared_builds_ = nl_.builds;
+  }
+  const std::uint8_t* __restrict shared = shared_.data();
   const Vec3* __restrict x = p_.x.data();
   const Vec3* __restrict v = p_.v.data();
   const Vec3* __restrict om = p_.omega.data();
@@ -243,8 +261,10 @@ void System::compute_forces_impl(double dt) {
     // lines: grown in place, both threads would write one line on every push)
     std::vector<Spill> spill = std::move(spill_[t]);
     spill.clear();
-    Vec3* wf = wall_force_thread_.data() + static_cast<std::size_t>(t) * ws;
-    int* wc = wall_count_thread_.data() + static_cast<std::size_t>(t) * ws;
+    std::vector<WallHit> hits = std::move(wall_hits_[t]);
+    hits.clear();
+    std::vector<Spill> replay = std::move(replay_[t]);
+    replay.clear();
     std::size_t ncontact = 0;
     for (std::int64_t i = lo; i < hi; ++i) {
       F[i] = mass[i] * g;
@@ -306,12 +326,14 @@ void System::compute_forces_impl(double dt) {
         fi += fij;
         ti += ti_c;
         fmi = std::max(fmi, fb);
-        if (j < hi) {
+        if (j >= hi) {
+          spill.push_back({j, fb, -fij, tj_c});
+        } else if (shared[j]) {
+          replay.push_back({j, fb, -fij, tj_c});
+        } else {
           F[j] -= fij;
           TQ[j] += tj_c;
           FNM[j] = std::max(FNM[j], fb);
-        } else {
-          spill.push_back({j, fb, -fij, tj_c});
         }
       }
       // walls: rigid, immobile; R* = r_i, m* = m_i
@@ -346,38 +368,52 @@ void System::compute_forces_impl(double dt) {
         }
         fi += fw;
         fmi = std::max(fmi, fb);
-        wf[k] -= fw;
-        ++wc[k];
+        hits.push_back({k, fw});
       }
-      F[i] += fi;
-      TQ[i] += ti;
-      FNM[i] = std::max(FNM[i], fmi);
+      if (shared[i]) {
+        replay.push_back({std::int32_t(i), fmi, fi, ti});
+      } else {
+        F[i] += fi;
+        TQ[i] += ti;
+        FNM[i] = std::max(FNM[i], fmi);
+      }
     }
     contacts_thread_[t] = ncontact;
     spill_[t] = std::move(spill);
+    wall_hits_[t] = std::move(hits);
+    replay_[t] = std::move(replay);
 #pragma omp barrier
-    for (int s = 0; s < nthreads; ++s) {
+    // shared particles, in the serial loop's order: the rows before the block (the spills of the
+    // threads before, in row order), then the block's own rows
+    for (int s = 0; s < t; ++s)
       for (const Spill& sp : spill_[s]) {
         if (sp.j < lo || sp.j >= hi) continue;
         F[sp.j] += sp.f;
         TQ[sp.j] += sp.t;
         FNM[sp.j] = std::max(FNM[sp.j], sp.fn);
       }
+    for (const Spill& sp : replay_[t]) {
+      F[sp.j] += sp.f;
+      TQ[sp.j] += sp.t;
+      FNM[sp.j] = std::max(FNM[sp.j], sp.fn);
     }
   }
 
   std::size_t nc = 0;
   for (int t = 0; t < nthreads; ++t) nc += contacts_thread_[t];
   stats_.contacts = nc;
-  for (int k = 0; k < nw; ++k) {
-    Vec3 s{};
-    int c = 0;
-    for (int t = 0; t < nthreads; ++t) {
-      s += wall_force_thread_[static_cast<std::size_t>(t) * ws + k];
-      c += wall_count_thread_[static_cast<std::size_t>(t) * ws + k];
+  // wall loads in row order (the threads' lists one after the other)
+  wall_sum_.assign(static_cast<std::size_t>(nw), Vec3{});
+  wall_contacts_.assign(static_cast<std::size_t>(nw), 0);
+  for (int t = 0; t < nthreads; ++t)
+    for (const WallHit& h : wall_hits_[t]) {
+      wall_sum_[h.wall] -= h.f;
+      ++wall_contacts_[h.wall];
     }
+  for (int k = 0; k < nw; ++k) {
+    const Vec3 s = Vec3{} + wall_sum_[k];
     walls_[k].force = s;
-    walls_[k].contacts = c;
+    walls_[k].contacts = wall_contacts_[k];
     walls_[k].impulse += dt * s;
   }
 }

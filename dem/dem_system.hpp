@@ -140,8 +140,16 @@ class System {
     Vec3 f, t;
   };
   std::vector<std::vector<Spill>> spill_;
-  std::vector<Vec3> wall_force_thread_;  // [thread][wall]
-  std::vector<int> wall_count_thread_;
+  std::vector<std::vector<Spill>> replay_;  // [thread]: the terms of its shared particles, in row order
+  std::vector<std::uint8_t> shared_;        // 1: reached by a row of an earlier block
+  int shared_builds_ = -1;                  // neighbour-list build the marks are for
+  struct WallHit {
+    int wall;
+    Vec3 f;  // force on the wall
+  };
+  std::vector<std::vector<WallHit>> wall_hits_;  // [thread]: in row order
+  std::vector<Vec3> wall_sum_;
+  std::vector<int> wall_contacts_;
   std::vector<std::size_t> contacts_thread_;
   std::vector<std::int64_t> perm_;
   std::vector<std::int64_t> block_;     // thread block boundaries of the last force evaluation

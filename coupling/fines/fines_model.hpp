@@ -148,6 +148,8 @@ class FinesModel {
   std::vector<std::uint8_t> mark_;     // transport: in the work list
   std::vector<std::uint8_t> bulk_;     // transport: 1 where all 18 neighbours are interior fluid cells
   std::size_t off_min_ = 0, off_max_ = 0;  // transport: -min and max of the 18 neighbour offsets
+  std::vector<std::ptrdiff_t> link_nb_;  // transport scratch: per work-list cell and link, the neighbour (-1: none)
+  std::vector<double> link_phi_;       // transport scratch: ... and the link's mass flux
   std::vector<std::size_t> seeded_, seeded_now_;   // seed: cells of the last / current region
   std::vector<std::pair<std::size_t, std::uint32_t>> covered_prev_;  // spans of the last coverage (efrac_ reset)
   lbm::OrderedCollect<std::size_t> collect_;        // transport: ordered parallel filters (scratch)

@@ -200,60 +200,59 @@ void FinesModel::transport(Fluid& fluid) {
   collect_.run(span, [mark, lo](std::size_t k) { return mark[lo + k] != 0; }, [lo](std::size_t k) { return lo + k; },
                touched_, span > 8 * p_.parallel_cells);
   const std::size_t nt = touched_.size();
-  // The flux of link i (1..18) of a cell and the neighbour it ends in (-1: a wall, flux 0). A bulk
-  // liquid cell (bulk_ and full links) skips the wall lookups and link weights. Both passes below
-  // compute each flux from the populations in the same way, so a link's flux is the same value in
-  // both (no scratch of 18 fluxes per cell: the passes stream the populations, as the fluid does).
-  auto link = [&](std::size_t cell, bool fast, int i, std::ptrdiff_t& n) {
-    if (fast) {
-      n = std::ptrdiff_t(cell + off[i]);
-      return diff(cell, i, std::size_t(n));
+  constexpr int L = Q - 1;  // links per cell
+  if (link_nb_.size() < nt * L) {
+    link_nb_.resize(nt * L);
+    link_phi_.resize(nt * L);
+  }
+  std::ptrdiff_t* __restrict lnb = link_nb_.data();
+  double* __restrict lphi = link_phi_.data();
+  // pass 1: each link's neighbour and flux (kept for pass 2), and for a cell holding fines its
+  // concentration per unit mass times the outflow limiter
+#pragma omp parallel for schedule(static) if (nt > p_.parallel_cells)
+  for (std::size_t k = 0; k < nt; ++k) {
+    const std::size_t cell = touched_[k];
+    if (bulk[cell] && hooks::full_links(fluid, cell)) {  // neighbours cell + off (not stored)
+      for (int i = 1; i < Q; ++i) lphi[k * L + i - 1] = diff(cell, i, cell + off[i]);
+    } else {
+      for (int i = 1; i < Q; ++i) {
+        const std::ptrdiff_t n = resolve(cell + off[i]);
+        lnb[k * L + i - 1] = n;
+        lphi[k * L + i - 1] = n < 0 ? 0.0 : flux(cell, i, std::size_t(n));
+      }
     }
-    n = resolve(cell + off[i]);
-    return n < 0 ? 0.0 : flux(cell, i, std::size_t(n));
-  };
-  // pass 1: for a cell holding fines, its concentration per unit mass times the outflow limiter
-  // (scale_ is 0 on every other cell: reset at the end of the last transport)
-#pragma omp parallel for schedule(static) if (nh > p_.parallel_cells)
-  for (std::size_t h = 0; h < nh; ++h) {
-    const std::size_t cell = holders_[h];
     scale_[cell] = 0.0;
     if (!(vf_[cell] > 0.0)) continue;
     const double mass = hooks::cell_mass(fluid, cell);
     if (!(mass > 0.0)) continue;  // no fluid here (free surface): nothing flows out
-    const bool fast = bulk[cell] && hooks::full_links(fluid, cell);
     const double conc = vf_[cell] / mass;
-    double out = 0.0, sp = 0.0;
-    for (int i = 1; i < Q; ++i) {
-      std::ptrdiff_t n;
-      const double phi = link(cell, fast, i, n);
-      if (phi > 0.0) {
-        out += phi * conc;
-        sp += phi;
-      }
-    }
+    double out = 0.0;
+    for (int i = 0; i < L; ++i)
+      if (lphi[k * L + i] > 0.0) out += lphi[k * L + i] * conc;
     if (std::isfinite(out) && std::isfinite(conc)) {
       const double lim = out > vf_[cell] ? vf_[cell] / out : 1.0;
       scale_[cell] = conc * lim;  // fines per unit mass leaving the cell
     } else {
       // a nearly empty interface cell (mass ~1e-318 against its fines: conc overflows, and
       // conc * lim would be inf * 0): the limiter binds, all its fines leave over its outflow
+      double sp = 0.0;
+      for (int i = 0; i < L; ++i)
+        if (lphi[k * L + i] > 0.0) sp += lphi[k * L + i];
       scale_[cell] = sp > 0.0 ? vf_[cell] / sp : 0.0;
     }
   }
   // pass 2: each link's flux, the same value seen from both of its cells (exact antisymmetry);
-  // scale_ is 0 outside the cells holding fines, so neighbours without fines give nothing; then
-  // the cell's new fines volume and fraction (Eq. 1-3)
+  // scale_ is 0 outside the touched cells (reset below), so untouched neighbours give nothing;
+  // then the cell's new fines volume and fraction (Eq. 1-3)
 #pragma omp parallel for schedule(static) if (nt > p_.parallel_cells)
   for (std::size_t k = 0; k < nt; ++k) {
     const std::size_t cell = touched_[k];
     const bool fast = bulk[cell] && hooks::full_links(fluid, cell);
     double d = 0.0;
-    for (int i = 1; i < Q; ++i) {
-      std::ptrdiff_t n;
-      const double phi = link(cell, fast, i, n);
+    for (int i = 0; i < L; ++i) {
+      const double phi = lphi[k * L + i];
       if (phi > 0.0) d -= phi * scale_[cell];
-      else if (phi < 0.0) d += (-phi) * scale_[std::size_t(n)];
+      else if (phi < 0.0) d += (-phi) * scale_[fast ? cell + off[i + 1] : std::size_t(lnb[k * L + i])];
     }
     // the new volume and its fraction pushed to the fluid in the same pass (a cell's update reads
     // no other cell's vf_)

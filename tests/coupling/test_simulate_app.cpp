@@ -69,7 +69,8 @@ TEST(SimulateApp, DryGranularCollapseLoadsTheBarrierOnlyAfterArrival) {
   std::string text((std::istreambuf_iterator<char>(in)), {});
   auto sub = [&](const std::string& a, const std::string& b) { text.replace(text.find(a), a.size(), b); };
   sub("n_unbreakable = 3000", "n_unbreakable = 400");
-  sub("end = 2.0", "end = 2.5");
+  sub("end = 2.0", "end = 3.5");  // at rest by 3.0-3.5 s (kinetic energy 1e-7 J and less); at 2.5 s a
+                                  // realisation may still be settling (0.009 J: load 4-20% off)
   sub("data/materials/table1.toml", std::string(DEBRIS_SOURCE_DIR) + "/data/materials/table1.toml");
   std::ofstream(dir / "mini.toml") << text;
   const auto out = dir / "out";
@@ -87,15 +88,16 @@ TEST(SimulateApp, DryGranularCollapseLoadsTheBarrierOnlyAfterArrival) {
     EXPECT_NEAR(vol[i], vol[0], 1e-12 * vol[0]);  // no breakage: solid volume constant
   }
   EXPECT_TRUE(arrived);
-  // At rest at the end, the walls carry the weight: sum of wall forces = m g (static balance).
+  // At rest at the end, the walls carry the weight: sum of wall forces = m g (static balance; at
+  // rest it holds to 1e-4 and better, the 1% allows for the last record's mean over its interval).
   const double m = 400 * 2500.0 * M_PI / 6.0 * d * d * d, g = 9.81, th = 35.0 * M_PI / 180.0;
   double fx = 0, fz = 0;
   for (const char* w : {"bed", "side_left", "side_right", "back", "end", "lid", "gate", "barrier"}) {
     fx += io::read_column(h5, std::string("solid_force_") + w + "_x").back();
     fz += io::read_column(h5, std::string("solid_force_") + w + "_z").back();
   }
-  EXPECT_NEAR(fx / (m * g * std::sin(th)), 1.0, 0.03);
-  EXPECT_NEAR(fz / (-m * g * std::cos(th)), 1.0, 0.03);
+  EXPECT_NEAR(fx / (m * g * std::sin(th)), 1.0, 0.01);
+  EXPECT_NEAR(fz / (-m * g * std::cos(th)), 1.0, 0.01);
   EXPECT_TRUE(fs::exists(out / "particles_0000.h5"));
   fs::remove_all(dir);
 }

@@ -242,7 +242,7 @@ TEST(System, NeighbourListFindsEveryContact) {
   EXPECT_GT(s.stats().contacts, 50u);
 }
 
-TEST(System, DeterministicForFixedThreadsAndSortInvariant) {
+TEST(System, SameBitsOnOneAndTwoThreadsAndSortInvariant) {
   const int saved = omp_get_max_threads();
   int steps = 3000;
   auto run = [&](int threads, int sort_every) {
@@ -258,6 +258,14 @@ TEST(System, DeterministicForFixedThreadsAndSortInvariant) {
     ASSERT_EQ(a[i].x, b[i].x);
     ASSERT_EQ(a[i].y, b[i].y);
     ASSERT_EQ(a[i].z, b[i].z);
+  }
+  // the force sums take the serial loop's order on any team (dem_system.cpp, compute_forces_impl):
+  // one thread gives the same bits as two, over 3000 steps of a chaotic pile
+  const auto a1 = run(1, 2);
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    ASSERT_EQ(a[i].x, a1[i].x) << "particle id " << i;
+    ASSERT_EQ(a[i].y, a1[i].y) << "particle id " << i;
+    ASSERT_EQ(a[i].z, a1[i].z) << "particle id " << i;
   }
   // other thread count / no reordering: same physics up to summation order
   steps = 1200;  // short: granular dynamics amplify round-off differences exponentially

@@ -7,10 +7,10 @@
 //    bit (the checkpoint holds every state array; the design promises determinism for a fixed
 //    thread count);
 //  - the coupled miniature on 1 and 2 threads keeps its invariants on both (fluid mass, solid +
-//    broken volume, fines volume = broken volume). The two runs are not compared value by value:
-//    the DEM's contact sums are in a thread-count dependent order (dem/dem_system.hpp), and the
-//    granular flow amplifies that round-off (the free surface alone is compared bit for bit in
-//    test_threaded_free_surface.cpp);
+//    broken volume, fines volume = broken volume), and the two series hold the same bits: every
+//    stage sums in an order that does not depend on the team (the DEM's contacts in the serial
+//    loop's order, dem/dem_system.cpp), and a chaotic granular flow with breakage would amplify
+//    any round-off difference into a visible one;
 //  - the main job's own scene at its real size, a few steps on 2 threads, keeps the invariants.
 #include <gtest/gtest.h>
 #include <omp.h>
@@ -116,7 +116,7 @@ TEST(ThreadedRuns, CoupledMiniatureResumedOnTwoThreadsIsBitForBit) {
   expect_threaded_resume("threads_coupled", mini_scene("0.3") + "\n[checkpoint]\ninterval = 0.25\n", "0.15");
 }
 
-TEST(ThreadedRuns, CoupledMiniatureKeepsItsInvariantsOnOneAndTwoThreads) {
+TEST(ThreadedRuns, CoupledMiniatureOnOneAndTwoThreadsGivesTheSameBitsAndKeepsItsInvariants) {
   if (omp_get_num_procs() < 2) GTEST_SKIP() << "needs 2 cores";
   const auto dir = fresh_dir("threads_mini");
   std::ofstream(dir / "scene.toml") << mini_scene("0.4");
@@ -138,6 +138,7 @@ TEST(ThreadedRuns, CoupledMiniatureKeepsItsInvariantsOnOneAndTwoThreads) {
     EXPECT_LT(x.volume, 1e-12);  // a broken sphere's volume leaves the DEM whole
     EXPECT_LT(x.fines, 1e-12);   // ... and enters the fluid whole (transport conserves it)
   }
+  EXPECT_EQ(difference(dir / "t1" / "series.h5", dir / "t2" / "series.h5"), "") << "1 and 2 threads";
   fs::remove_all(dir);
 }
 
