@@ -200,7 +200,7 @@ void System::compute_forces_impl(double dt) {
   // block boundaries: cost(i) = pair entries + wall entries + 2 per particle before row i
   const ContactList& PL = nl_.pairs;
   const ContactList& WL = nl_.wall_contacts;
-  const std::vector<std::int64_t> prev_block = block_;
+  block_prev_ = block_;  // (copy into kept capacity: no allocation after warm-up)
   block_.assign(nthreads + 1, n);
   std::int64_t* bnd = block_.data();
   bnd[0] = 0;
@@ -219,7 +219,7 @@ void System::compute_forces_impl(double dt) {
 
   // shared particles: reached by a pair of a row in an earlier block (fixed while the lists and
   // the blocks are: recomputed after a rebuild, a compaction or a new split)
-  if (block_ != prev_block || shared_builds_ != nl_.builds || shared_.size() != static_cast<std::size_t>(n)) {
+  if (block_ != block_prev_ || shared_builds_ != nl_.builds || shared_.size() != static_cast<std::size_t>(n)) {
     shared_.assign(static_cast<std::size_t>(n), 0);
     for (int t = 0; t + 1 < nthreads; ++t)
       for (std::int64_t i = bnd[t]; i < bnd[t + 1]; ++i)

@@ -153,6 +153,7 @@ class System {
   std::vector<std::size_t> contacts_thread_;
   std::vector<std::int64_t> perm_;
   std::vector<std::int64_t> block_;     // thread block boundaries of the last force evaluation
+  std::vector<std::int64_t> block_prev_;  // ... and of the one before (shared_ is for those)
   std::vector<std::uint8_t> wall_on_;   // walls active at the current time
 };
 
