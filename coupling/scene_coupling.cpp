@@ -10,6 +10,7 @@ CouplingSI read_coupling(const std::optional<Table>& coupling, const std::option
   s.displacement = free_surface;
   if (coupling) {
     s.subcells = int(coupling->integer_or("subcells", 5, 1, 16));
+    s.coverage_snap = coupling->number_or("coverage_snap", 0.0, {.min = 0.0, .max = 0.5}, "cells");
     s.dem_substeps = int(coupling->integer_or("dem_substeps", 0, 0, 100000));
     s.dem_dt_max = coupling->number_or("dem_dt_max", 0.0, {.min = 0.0, .min_inclusive = false}, "s");
     if (coupling->has("displacement") && !free_surface)
@@ -46,6 +47,7 @@ CouplingSI read_coupling(const std::optional<Table>& coupling, const std::option
 coupling::CouplingParams coupling_params(const CouplingSI& s, double rho_fluid, double rho_breakable) {
   coupling::CouplingParams p;
   p.psm.subcells = s.subcells;
+  p.psm.snap = s.coverage_snap;
   p.dem_substeps = s.dem_substeps;
   p.dem_dt_max = s.dem_dt_max;
   p.displacement = s.displacement;

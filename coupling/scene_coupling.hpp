@@ -4,6 +4,9 @@
 // lead's keys: effects.particles (with effects.fluid: coupling on), effects.fines.
 //
 //   [coupling]   subcells      integer in [1, 16], default 5   sub-cells per axis in a boundary cell
+//                coverage_snap number in [0, 0.5] [cells], default 0 (the exact path): sphere centres
+//                              rounded to multiples of it for the overlaps, which a sphere then
+//                              reuses while its rounded centre stays (coupling/psm/psm_coupler.hpp)
 //                dem_substeps  integer in [0, 100000], default 0: DEM steps per fluid step, 0 = from
 //                              the two time steps (ceil(dt_fluid / dt_dem_max))
 //                dem_dt_max    number > 0 [s], optional: caps the DEM step (default: the DEM's own
@@ -41,6 +44,7 @@ namespace scene {
 
 struct CouplingSI {
   int subcells = 5;
+  double coverage_snap = 0.0;  // cells, 0 = the exact path
   int dem_substeps = 0;
   double dem_dt_max = 0.0;  // s, 0 = DEM limit
   bool displacement = false;  // free surface: true unless the scene says false

@@ -79,7 +79,10 @@ void warm(coupling::Simulation& sim, double t_end, const std::string& key) {
   const std::string file = dir ? std::string(dir) + "/" + key + ".h5" : std::string();
   if (dir && std::filesystem::exists(file)) {
     sim.restore_state(io::CheckpointReader(file));
-    std::printf("  restored t = %.3f s from %s\n", sim.time(), file.c_str());
+    // a few untimed steps: the work arrays that a restored run allocates on its first steps (the
+    // fines' link scratch, the coverage snap's overlaps) would otherwise be timed in the first round
+    for (int k = 0; k < 8; ++k) sim.step();
+    std::printf("  restored t = %.3f s from %s (and 8 untimed steps)\n", sim.time(), file.c_str());
     return;
   }
   while (sim.time() < t_end) sim.step();
@@ -90,6 +93,28 @@ void warm(coupling::Simulation& sim, double t_end, const std::string& key) {
     sim.save_state(w);
     w.commit();
   }
+}
+
+// The active cells by the path the free-surface kernel gives them (lbm/free_surface/
+// free_surface_solver.hpp, kernel): liquid or interface (fill < 1), covered by particles (E > 0)
+// or not, and the interface cells in runs along x shorter than the kernel's register run (4 cells),
+// which take its scalar general path. Session 17: the coupled run at t = 6 s has 2.7x the interface
+// cells of the free surface alone, and the interface cells cost most of either's fluid step.
+void print_census(const coupling::Simulation& sim) {
+  const coupling::FluidFrame f = sim.fluid_frame();
+  std::size_t count[4] = {0, 0, 0, 0}, short_runs[4] = {0, 0, 0, 0};  // by kind: 2 interface + covered
+  const std::size_t n = f.ijk.size();
+  auto kind = [&](std::size_t q) { return (f.fill[q] < 1.0f ? 2 : 0) + (!f.solid.empty() && f.solid[q] > 0.0f ? 1 : 0); };
+  for (std::size_t k = 0; k < n;) {  // the frame lists the cells in memory order, x fastest
+    std::size_t e = k + 1;
+    while (e < n && f.ijk[e][1] == f.ijk[k][1] && f.ijk[e][2] == f.ijk[k][2] && f.ijk[e][0] == f.ijk[e - 1][0] + 1 && kind(e) == kind(k)) ++e;
+    count[kind(k)] += e - k;
+    if (e - k < 4) short_runs[kind(k)] += e - k;
+    k = e;
+  }
+  std::printf("  cells at t = %.3f s: liquid %zu (covered %zu), interface %zu (covered %zu); interface in runs < 4 "
+              "(general path): %zu uncovered, %zu covered\n",
+              sim.time(), count[0] + count[1], count[1], count[2] + count[3], count[3], short_runs[2], short_runs[3]);
 }
 
 // The plain core (TRT, constant tau, double, periodic cube) over about `cells` cells: s per cell-update.
@@ -125,6 +150,7 @@ void bench_scene(const std::string& path, int case_id, double grain_scale, doubl
                 sim.dem_dt());
     warm(sim, warm_s, key);
     for (int t : {max_threads, 1, max_threads}) coupled.push_back(time_round(sim, t, steps));
+    print_census(sim);  // (after a step: the coverage is that of the last step)
   }
   // The free surface alone: the same scene, liquid boxes and walls, without particles or fines.
   scene::Scene w = s;
@@ -136,6 +162,7 @@ void bench_scene(const std::string& path, int case_id, double grain_scale, doubl
     coupling::Simulation sim(w);
     warm(sim, warm_s, key + "_alone");
     for (int t : {max_threads, 1, max_threads}) alone.push_back(time_round(sim, t, steps));
+    print_census(sim);
   }
   std::printf("\n  stage [ms per fluid step]   ");
   for (const auto& r : coupled) std::printf("  %d thr ", r.threads);

@@ -6,7 +6,7 @@
 //                                        --resume continues it, keeping the finished realisations
 //   slope_impact --scene FILE --out DIR  any channel scene (e.g. dry granular, pure water)
 // Options change the scene's resolution and effects: --dx, --end, --young-scale, --grain-scale, --fines,
-// --fines-rheology, --fines-interval, --lattice-velocity, --displacement.
+// --fines-rheology, --fines-interval, --coverage-snap, --lattice-velocity, --displacement.
 // Bad input exits 2 and writes nothing; a tripped watchdog exits 3 (a sweep goes on without that
 // realisation, names it in its stopped.txt and exits 3 at the end); an output error exits 4.
 #include <CLI/CLI.hpp>
@@ -32,6 +32,7 @@ namespace {
 
 struct Overrides {
   double dx = 0, end = 0, young_scale = 0, grain_scale = 0, lattice_velocity = 0;
+  double coverage_snap = -1;  // cells; < 0: the scene's
   int fines_interval = 0;
   std::string fines, fines_rheology, displacement;
 };
@@ -82,6 +83,10 @@ scene::Scene case_scene(scene::Scene s, int case_id, const Overrides& o) {
   if (o.fines_interval > 0) {
     if (s.effects.fines != "transport") throw scene::SceneError("--fines-interval: the scene's fines are not \"transport\"");
     s.coupling.transport_interval = o.fines_interval;
+  }
+  if (o.coverage_snap >= 0) {
+    if (!(s.effects.fluid && s.effects.particles)) throw scene::SceneError("--coverage-snap: the scene couples no particles to a fluid");
+    s.coupling.coverage_snap = o.coverage_snap;
   }
   if (!o.displacement.empty()) {
     if (!(s.effects.free_surface && s.effects.particles))
@@ -152,6 +157,10 @@ int main(int argc, char** argv) {
   app.add_option("--fines-interval", ov.fines_interval,
                  "fluid steps per fines transport step (1: every step, the exact path; docs/fines.md)")
       ->check(CLI::Range(1, 16));
+  app.add_option("--coverage-snap", ov.coverage_snap,
+                 "sphere centres rounded to multiples of this [cells] for the PSM overlaps, reused while they stay "
+                 "(0: the exact path; docs/psm.md)")
+      ->check(CLI::Range(0.0, 0.5));
   app.add_option("--lattice-velocity", ov.lattice_velocity,
                  "lattice velocity at time.max_velocity, which sets dt (overrides the scene)")
       ->check(CLI::Range(0.01, 0.3));

@@ -18,6 +18,7 @@ PsmCouplerOf<S>::PsmCouplerOf(const lbm::Geometry& geometry, const std::vector<l
     : geo_(geometry), grid_(geometry.grid()), periodic_(geometry.periodic()), spans_(fluid_spans), units_(units),
       prm_(params) {
   if (prm_.subcells < 1 || prm_.subcells > 16) throw std::invalid_argument("PsmCoupler: subcells must be in [1, 16]");
+  if (!(prm_.snap >= 0.0 && prm_.snap <= 0.5)) throw std::invalid_argument("PsmCoupler: snap must be in [0, 0.5] cells");
   slot_of_cell_.assign(grid_.cells(), -1);
   row_touched_.assign(grid_.sy * grid_.sz, 0);
   local_.resize(omp_get_max_threads());
@@ -63,22 +64,50 @@ void PsmCouplerOf<S>::build(const dem::Particles& p) {
         throw std::invalid_argument("PsmCoupler: a particle is wider than the periodic box");
   // 1. overlaps per particle; each thread takes a contiguous block of particles, so the
   //    concatenated lists are in particle order (deterministic for any thread count); the cells
-  //    they cover are marked (-2) on the way, and each thread copies its list to its place
+  //    they cover are marked (-2) on the way, and each thread copies its list to its place. The
+  //    blocks are cut at equal shares of the work, estimated per particle as the cells of its
+  //    bounding box (a Table 2 packing's two sizes cost 2-5x apart and lie in index order by kind:
+  //    blocks of equal counts gave one thread 1.7x the other's work, bench_coupled, session 17)
   pstart_.resize(np + 1);
   pstart_[0] = 0;
   if (local_offset_.size() < local_.size() + 1) local_offset_.resize(local_.size() + 1);
-#pragma omp parallel num_threads(nthreads) if (np > prm_.parallel.coverage_spheres)
+  const bool par1 = np > prm_.parallel.coverage_spheres;
+  const double h = prm_.snap;
+  if (h > 0.0 && cache_.size() < np) cache_.resize(np);
+  std::size_t reused = 0;
+  work_.resize(np);
+  block_start_.resize(std::size_t(nthreads) + 1);
+#pragma omp parallel num_threads(nthreads) if (par1) reduction(+ : reused)
   {
     const int t = omp_get_thread_num(), nt = omp_get_num_threads();
+#pragma omp single
+    {
+      double total = 0.0;
+      for (std::size_t i = 0; i < np; ++i) {
+        const double r = units_.length_to_lattice(p.radius[i]);
+        work_[i] = r <= prm_.cic_radius ? 8.0 : (2.0 * r + 2.0) * (2.0 * r + 2.0) * (2.0 * r + 2.0);
+        total += work_[i];
+      }
+      std::fill(block_start_.begin(), block_start_.end(), np);
+      block_start_[0] = 0;
+      double run = 0.0;
+      int b = 1;
+      for (std::size_t i = 0; i < np && b < nt; ++i) {
+        while (b < nt && run >= total * b / nt) block_start_[std::size_t(b++)] = i;
+        run += work_[i];
+      }
+    }  // (implicit barrier)
     // the list grows in a local vector: grown in place, the per-thread vectors (whose headers share
     // cache lines) made both threads write one line on every push (no speed-up from 1 to 2 threads)
     std::vector<Contribution> L = std::move(local_[std::size_t(t)]);
     L.clear();
-    const std::size_t i0 = np * std::size_t(t) / std::size_t(nt), i1 = np * std::size_t(t + 1) / std::size_t(nt);
+    const std::size_t i0 = block_start_[std::size_t(t)], i1 = t + 1 < nt ? block_start_[std::size_t(t) + 1] : np;
     for (std::size_t i = i0; i < i1; ++i) {
       pstart_[i + 1] = L.size();  // (the list's length before particle i; made counts below)
-      const auto cx = to_lattice(p.x[i]);
+      auto cx = to_lattice(p.x[i]);
       const double r = units_.length_to_lattice(p.radius[i]);
+      if (h > 0.0 && r > prm_.cic_radius)
+        for (int a = 0; a < 3; ++a) cx[a] = h * std::nearbyint(cx[a] / h);
       // the cells that a boundary sample can reach: a sub-cell centre p counts when |p - c| < r + h/2
       // (overlap.hpp) and lies within 1/2 - h/2 of its cell centre, so |i - c| < r + 1/2 per axis
       int lo[3], hi[3];
@@ -88,23 +117,13 @@ void PsmCouplerOf<S>::build(const dem::Particles& p) {
         if (!periodic_[a]) { lo[a] = std::max(lo[a], 1); hi[a] = std::min(hi[a], n[a]); }
       }
       const dem::Vec3 v = p.v[i], w = p.omega[i];
-      auto emit = [&](int x, int y, int z, double eps) {
-        const double d[3] = {x - cx[0], y - cx[1], z - cx[2]};
-        int q[3] = {x, y, z};
-        for (int a = 0; a < 3; ++a)
-          if (periodic_[a]) q[a] = ((q[a] - 1) % n[a] + n[a]) % n[a] + 1;
-        const std::size_t cell = grid_.index(q[0], q[1], q[2]);
-        if (geo_.wall(cell) != lbm::Geometry::kFluid) return false;
-        if (eps <= 0.0) return true;
+      // one overlap: the contribution, with the solid velocity of the particle's present motion
+      auto push = [&](std::size_t cell, std::size_t row, double eps, const dem::Vec3& rr) {
         Contribution c;
         c.cell = cell;
         c.particle = std::uint32_t(i);
         c.slot = -1;
         c.eps = eps;
-        // lever arm to the cell centre, clipped to the sphere (see psm_coupler.hpp)
-        dem::Vec3 rr{units_.length_to_si(d[0]), units_.length_to_si(d[1]), units_.length_to_si(d[2])};
-        const double rn = std::sqrt(dem::dot(rr, rr));
-        if (rn > p.radius[i]) rr = rr * (p.radius[i] / rn);
         c.r[0] = rr.x; c.r[1] = rr.y; c.r[2] = rr.z;
         const dem::Vec3 us = v + dem::cross(w, rr);
         c.us[0] = units_.velocity_to_lattice(us.x);
@@ -114,7 +133,35 @@ void PsmCouplerOf<S>::build(const dem::Particles& p) {
         // the cell is covered and its row holds a covered cell (the same values may be stored by
         // several threads)
         std::atomic_ref<std::int32_t>(slot_of_cell_[cell]).store(-2, std::memory_order_relaxed);
-        std::atomic_ref<std::uint8_t>(row_touched_[std::size_t(q[2]) * grid_.sy + std::size_t(q[1])]).store(1, std::memory_order_relaxed);
+        std::atomic_ref<std::uint8_t>(row_touched_[row]).store(1, std::memory_order_relaxed);
+      };
+      OverlapCache* oc = (h > 0.0 && r > prm_.cic_radius) ? &cache_[i] : nullptr;
+      if (oc && oc->id == p.id[i] && oc->radius == p.radius[i] && oc->c[0] == cx[0] && oc->c[1] == cx[1] && oc->c[2] == cx[2]) {
+        for (const CachedOverlap& o : oc->cells) push(o.cell, o.row, o.eps, dem::Vec3{o.r[0], o.r[1], o.r[2]});
+        ++reused;
+        continue;
+      }
+      if (oc) {
+        oc->id = p.id[i];
+        oc->radius = p.radius[i];
+        for (int a = 0; a < 3; ++a) oc->c[a] = cx[a];
+        oc->cells.clear();
+      }
+      auto emit = [&](int x, int y, int z, double eps) {
+        const double d[3] = {x - cx[0], y - cx[1], z - cx[2]};
+        int q[3] = {x, y, z};
+        for (int a = 0; a < 3; ++a)
+          if (periodic_[a]) q[a] = ((q[a] - 1) % n[a] + n[a]) % n[a] + 1;
+        const std::size_t cell = grid_.index(q[0], q[1], q[2]);
+        if (geo_.wall(cell) != lbm::Geometry::kFluid) return false;
+        if (eps <= 0.0) return true;
+        // lever arm to the cell centre, clipped to the sphere (see psm_coupler.hpp)
+        dem::Vec3 rr{units_.length_to_si(d[0]), units_.length_to_si(d[1]), units_.length_to_si(d[2])};
+        const double rn = std::sqrt(dem::dot(rr, rr));
+        if (rn > p.radius[i]) rr = rr * (p.radius[i] / rn);
+        const std::size_t row = std::size_t(q[2]) * grid_.sy + std::size_t(q[1]);
+        push(cell, row, eps, rr);
+        if (oc) oc->cells.push_back({cell, row, eps, {rr.x, rr.y, rr.z}});
         return true;
       };
       if (r <= prm_.cic_radius) {
@@ -303,6 +350,7 @@ void PsmCouplerOf<S>::build(const dem::Particles& p) {
     vol += std::min(e, 1.0);
   }
   stats_.covered_cells = slots;
+  stats_.reused = reused;
   stats_.contributions = contrib_.size();
   stats_.capped_cells = capped;
   stats_.mixed_cells = mixed;

@@ -49,6 +49,13 @@ struct PsmParams {
   // overlap: exact volume, smooth in position, 8 contributions (the sampled overlap of a sphere of
   // d = 1 cell costs ~50 cells x n^3 samples). 0 switches it off.
   double cic_radius = 0.5;
+  // Coverage snap h [cells]: the overlaps of a sampled sphere are taken at its centre rounded to
+  // the nearest multiple of h on each lattice axis (0: at its centre, the exact path). A sphere whose
+  // snapped centre is that of the last build reuses its overlaps (cells, fractions, lever arms) and
+  // only its solid velocities are formed anew; the coverage is a function of the particles' present
+  // state alone (the same bits with or without the reuse, after a restart, on any thread count).
+  // The error: a centre displaced by at most h/2 per axis (docs/psm.md, "coverage snap").
+  double snap = 0.0;
   std::array<double, 3> origin{0, 0, 0};   // SI position of the lattice's lower corner
   lbm::ParallelThresholds parallel;         // sizes from which the passes are threaded
 };
@@ -65,6 +72,7 @@ struct Contribution {
 
 struct CoverageStats {
   std::size_t covered_cells = 0, contributions = 0, capped_cells = 0;
+  std::size_t reused = 0;       // sampled spheres whose overlaps were reused (coverage snap)
   std::size_t mixed_cells = 0;  // cells shared by two or more contributions
   double solid_volume = 0;  // sum of eps over cells, in cells (lattice volume)
 };
@@ -112,7 +120,23 @@ class PsmCouplerOf {
   std::vector<std::size_t> pstart_;               // particle -> first contribution
   std::vector<std::int32_t> slot_of_cell_;        // -1: not covered
   std::vector<std::size_t> local_offset_;         // per thread: where its list starts in contrib_
-  struct SplitPart {                              // per thread: its block of spans, split
+  // per particle slot, with the snap: the overlaps of its last build (reused while the slot holds
+  // the same particle, of the same radius, at the same snapped centre)
+  struct CachedOverlap {
+    std::size_t cell, row;  // row: z sy + y of the cell
+    double eps, r[3];
+  };
+  struct OverlapCache {
+    std::uint64_t id = ~std::uint64_t(0);
+    double radius = -1.0, c[3] = {0, 0, 0};
+    std::vector<CachedOverlap> cells;
+  };
+  std::vector<OverlapCache> cache_;
+  std::size_t reused_ = 0;                        // spheres that reused their overlaps (last build)
+  std::vector<std::size_t> block_start_;          // per thread: its first particle (equal shares of work_)
+  std::vector<double> work_;                      // per particle: its estimated overlap work
+  struct alignas(64) SplitPart {                  // per thread: its block of spans, split (a cache line
+                                                  // of its own: the threads push to their vectors at once)
     std::vector<lbm::Span> uncovered;
     std::vector<lbm::psm::CoveredSpan> covered;
     std::uint32_t slots = 0;

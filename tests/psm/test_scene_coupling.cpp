@@ -8,9 +8,11 @@ using scene::SceneReader;
 
 TEST(PsmScene, DefaultsValuesAndErrors) {
   {
-    const auto r = SceneReader::from_string("[coupling]\nsubcells = 4\ndem_substeps = 12\n[fines]\nseed_block = 6\n");
+    const auto r = SceneReader::from_string("[coupling]\nsubcells = 4\ndem_substeps = 12\ncoverage_snap = 0.0625\n[fines]\nseed_block = 6\n");
     const auto s = scene::read_coupling(r.root().optional_table("coupling"), r.root().optional_table("fines"), "seed");
     EXPECT_EQ(s.subcells, 4);
+    EXPECT_EQ(s.coverage_snap, 0.0625);
+    EXPECT_EQ(scene::coupling_params(s, 1000.0, 2000.0).psm.snap, 0.0625);
     EXPECT_EQ(s.dem_substeps, 12);
     EXPECT_EQ(s.seed_block, 6);
     const auto p = scene::coupling_params(s, 1000.0, 2000.0);
@@ -21,6 +23,7 @@ TEST(PsmScene, DefaultsValuesAndErrors) {
     const auto r = SceneReader::from_string("");
     const auto s = scene::read_coupling(std::nullopt, std::nullopt, "off");
     EXPECT_EQ(s.subcells, 5);
+    EXPECT_EQ(s.coverage_snap, 0.0);  // the exact path
     EXPECT_EQ(s.dem_substeps, 0);
     (void)r;
   }
@@ -35,6 +38,8 @@ TEST(PsmScene, DefaultsValuesAndErrors) {
     ADD_FAILURE() << "accepted: " << toml;
   };
   fails("[coupling]\nsubcells = 0\n", "off", "subcells");
+  fails("[coupling]\ncoverage_snap = 0.75\n", "off", "coverage_snap");
+  fails("[coupling]\ncoverage_snap = -0.1\n", "off", "coverage_snap");
   fails("[coupling]\nsubsteps = 3\n", "off", "substeps");          // unknown key
   fails("[fines]\ndensity = 2000.0\n", "off", "fines");            // table without the effect
   fails("[fines]\nseed_block = 3\n", "transport", "seed_block");   // seed-only key
