@@ -71,6 +71,8 @@ MemoryEstimate estimate_memory(const Scene& s) {
       const double r = largest_diameter(s) / 2.0 / s.domain.dx;
       const double cells = r <= 0.5 ? 8.0 : std::pow(2.0 * r + 2.0, 3.0);
       m.bytes_per_particle += cells * (sizeof(coupling::psm::Contribution) + sizeof(std::uint32_t) + 17 * dbl);
+      // the coverage snap keeps each sampled sphere's overlaps between builds
+      if (s.coupling.coverage_snap > 0.0 && r > 0.5) m.bytes_per_particle += cells * sizeof(coupling::psm::CachedOverlap);
     }
   }
   m.bytes_per_cell = b;

@@ -39,9 +39,13 @@ FinesModel::FinesModel(const lbm::Geometry& geometry, const std::vector<lbm::Spa
     for (const auto& sp : spans_)
       for (std::uint32_t k = 0; k < sp.length; ++k) {
         const std::size_t cell = sp.start + k;
-        bool all = geo_.wall(cell) == lbm::Geometry::kFluid;
-        for (int i = 1; i < lbm::d3q19::Q && all; ++i) all = geo_.wall(std::size_t(std::ptrdiff_t(cell) + off[i])) == lbm::Geometry::kFluid;
-        bulk_[cell] = all;
+        bool all = geo_.wall(cell) == lbm::Geometry::kFluid, direct = true;
+        for (int i = 1; i < lbm::d3q19::Q; ++i) {
+          const auto w = geo_.wall(std::size_t(std::ptrdiff_t(cell) + off[i]));
+          all = all && w == lbm::Geometry::kFluid;
+          direct = direct && w != lbm::Geometry::kPeriodic;
+        }
+        bulk_[cell] = all ? kBulk : (direct ? kDirect : kImage);
       }
   }
 }

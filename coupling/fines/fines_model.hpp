@@ -146,7 +146,10 @@ class FinesModel {
   std::vector<std::size_t> holders_;   // transport: cells holding fines (vf != 0)
   std::vector<std::size_t> touched_;   // transport: this step's work list
   std::vector<std::uint8_t> mark_;     // transport: in the work list
-  std::vector<std::uint8_t> bulk_;     // transport: 1 where all 18 neighbours are interior fluid cells
+  // transport, per cell: kBulk, all 18 neighbours interior fluid cells; kDirect, every neighbour
+  // that is not a wall is the cell at its offset (no periodic image); kImage, some neighbour is one
+  enum : std::uint8_t { kImage = 0, kDirect = 1, kBulk = 2 };
+  std::vector<std::uint8_t> bulk_;
   std::size_t off_min_ = 0, off_max_ = 0;  // transport: -min and max of the 18 neighbour offsets
   std::vector<std::ptrdiff_t> link_nb_;  // transport scratch: per work-list cell and link, the neighbour (-1: none)
   std::vector<double> link_phi_;       // transport scratch: ... and the link's mass flux

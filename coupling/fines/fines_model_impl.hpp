@@ -168,7 +168,9 @@ void FinesModel::transport(Fluid& fluid) {
   // population arrays forwards like the fluid kernel. Only these cells can change this step; the
   // rest of the domain costs nothing.
   // A bulk cell (bulk_: its 18 neighbours are interior fluid cells, static) skips the wall and
-  // periodic lookups; with full links too (a liquid cell) also the link weights.
+  // periodic lookups; with full links too (a liquid cell) also the link weights. A cell with no
+  // periodic image among its neighbours (kDirect or kBulk) keeps no neighbour index for pass 2:
+  // a link with a flux ends in the cell at its offset (a wall link carries none).
   const bool par = holders_.size() > p_.parallel_cells;
   std::size_t lo = mark_.size(), hi = 0;
   const std::uint8_t* bulk = bulk_.data();
@@ -179,7 +181,7 @@ void FinesModel::transport(Fluid& fluid) {
   for (std::size_t h = 0; h < nh; ++h) {
     const std::size_t cell = holders_[h];
     set_mark(cell);
-    if (bulk[cell]) {
+    if (bulk[cell] == kBulk) {
       for (int i = 1; i < Q; ++i) set_mark(cell + off[i]);
       lo = std::min(lo, cell - off_min_);
       hi = std::max(hi, cell + off_max_);
@@ -212,8 +214,13 @@ void FinesModel::transport(Fluid& fluid) {
 #pragma omp parallel for schedule(static) if (nt > p_.parallel_cells)
   for (std::size_t k = 0; k < nt; ++k) {
     const std::size_t cell = touched_[k];
-    if (bulk[cell] && hooks::full_links(fluid, cell)) {  // neighbours cell + off (not stored)
+    if (bulk[cell] == kBulk && hooks::full_links(fluid, cell)) {  // neighbours cell + off (not stored)
       for (int i = 1; i < Q; ++i) lphi[k * L + i - 1] = diff(cell, i, cell + off[i]);
+    } else if (bulk[cell] == kDirect || bulk[cell] == kBulk) {  // neighbours cell + off or walls (not stored)
+      for (int i = 1; i < Q; ++i) {
+        const std::ptrdiff_t n = resolve(cell + off[i]);
+        lphi[k * L + i - 1] = n < 0 ? 0.0 : flux(cell, i, std::size_t(n));
+      }
     } else {
       for (int i = 1; i < Q; ++i) {
         const std::ptrdiff_t n = resolve(cell + off[i]);
@@ -247,12 +254,12 @@ void FinesModel::transport(Fluid& fluid) {
 #pragma omp parallel for schedule(static) if (nt > p_.parallel_cells)
   for (std::size_t k = 0; k < nt; ++k) {
     const std::size_t cell = touched_[k];
-    const bool fast = bulk[cell] && hooks::full_links(fluid, cell);
+    const bool direct = bulk[cell] != kImage;
     double d = 0.0;
     for (int i = 0; i < L; ++i) {
       const double phi = lphi[k * L + i];
       if (phi > 0.0) d -= phi * scale_[cell];
-      else if (phi < 0.0) d += (-phi) * scale_[fast ? cell + off[i + 1] : std::size_t(lnb[k * L + i])];
+      else if (phi < 0.0) d += (-phi) * scale_[direct ? cell + off[i + 1] : std::size_t(lnb[k * L + i])];
     }
     // the new volume and its fraction pushed to the fluid in the same pass (a cell's update reads
     // no other cell's vf_)

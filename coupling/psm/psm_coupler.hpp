@@ -70,6 +70,12 @@ struct Contribution {
   double us[3];          // solid velocity at the cell centre, lattice units
 };
 
+// One overlap of a sphere as the coverage snap keeps it between builds (PsmParams::snap).
+struct CachedOverlap {
+  std::size_t cell, row;  // row: z sy + y of the cell
+  double eps, r[3];       // fraction (before the cap), lever arm (SI)
+};
+
 struct CoverageStats {
   std::size_t covered_cells = 0, contributions = 0, capped_cells = 0;
   std::size_t reused = 0;       // sampled spheres whose overlaps were reused (coverage snap)
@@ -122,10 +128,6 @@ class PsmCouplerOf {
   std::vector<std::size_t> local_offset_;         // per thread: where its list starts in contrib_
   // per particle slot, with the snap: the overlaps of its last build (reused while the slot holds
   // the same particle, of the same radius, at the same snapped centre)
-  struct CachedOverlap {
-    std::size_t cell, row;  // row: z sy + y of the cell
-    double eps, r[3];
-  };
   struct OverlapCache {
     std::uint64_t id = ~std::uint64_t(0);
     double radius = -1.0, c[3] = {0, 0, 0};
