@@ -16,6 +16,7 @@ void save_run(io::StateWriter& w, const Simulation& sim, const RunState& run) {
   w.put_value("run/next_checkpoint", run.next_checkpoint);
   w.put_value("run/wall_time", run.wall_time);
   if (!run.app.empty()) w.put("run/app", run.app);
+  if (!run.probe_series.empty()) w.put("run/probe_series", run.probe_series);
   w.put_value("run/time", sim.time());
   sim.save_state(w);
 }
@@ -37,6 +38,7 @@ RunState read_run(const io::StateReader& r) {
   run.next_checkpoint = r.value<double>(k + "next_checkpoint");
   run.wall_time = r.value<double>(k + "wall_time");
   if (r.has(k + "app")) r.get(k + "app", run.app);
+  if (r.has(k + "probe_series")) r.get(k + "probe_series", run.probe_series);
   return run;
 }
 

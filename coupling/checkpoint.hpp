@@ -21,6 +21,7 @@ struct RunState {
   double next_checkpoint = 0;           // s, simulated (scene checkpoint.interval)
   double wall_time = 0;                 // s of wall-clock time spent before this checkpoint
   std::vector<double> app;              // the app's own loop state (slope_impact: the last record's time and impulse)
+  std::vector<double> probe_series;     // the [[probe]] rows so far (coupling/probe_log.hpp), row-major
   std::size_t rows() const { return columns.empty() ? 0 : series.size() / columns.size(); }
 };
 

@@ -174,6 +174,7 @@ struct FreeSurfaceRunT final : Simulation::FluidRun {
       const auto u = solver.velocity(c);
       f.velocity.push_back({float(uc.velocity_to_si(u[0])), float(uc.velocity_to_si(u[1])), float(uc.velocity_to_si(u[2]))});
       f.density.push_back(float(rho_ref * solver.fluid_density(c)));  // rho_f of the cell (fines)
+      f.pressure.push_back(float(probe_pressure(solver.density(c), uc) * solver.fluid_density(c)));
     });
     if (coupled) {  // fines fraction v and solid fraction E per active voxel
       const std::vector<float> E = solid_fraction_field(coupled->psm().coverage(), solver.grid().cells());

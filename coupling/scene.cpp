@@ -405,6 +405,9 @@ Scene parse_scene(const SceneReader& reader) {
     s.output.profile = o->boolean_or("profile", true);
     s.output.frames = o->boolean_or("frames", true);
     s.output.frame_interval = o->number_or("frame_interval", 0.0, non_negative, "s");
+    s.output.probe_interval = o->number_or("probe_interval", 0.0, non_negative, "s");
+    if (s.output.probe_interval > 0.0 && root.array_of_tables("probe").empty())
+      o->fail("probe_interval", "value " + std::to_string(s.output.probe_interval) + " s, but the scene has no [[probe]] to sample");
     o->finish();
   }
   if (auto w = root.optional_table("watchdog")) {
@@ -421,6 +424,7 @@ Scene parse_scene(const SceneReader& reader) {
   }
   if (s.output.interval == 0.0) s.output.interval = s.time.end / 100.0;
   if (s.output.frame_interval == 0.0) s.output.frame_interval = s.time.end / 10.0;
+  if (s.output.probe_interval == 0.0) s.output.probe_interval = s.output.interval;
   s.probes = read_probes(root, s);
   root.finish();
   return s;

@@ -123,6 +123,7 @@ struct Output {
   bool profile = true;                 // write the final velocity profile along z
   bool frames = true;                  // OpenVDB frames of the free surface (liquid + interface voxels)
   double frame_interval = 0;           // s between frames; 0: 10 per run
+  double probe_interval = 0;           // s between [[probe]] samples (probes.h5, probes.csv); 0: interval
 };
 
 // Run-time checks at every record (issue 9): a tripped one stops the run with where and why.
@@ -140,7 +141,8 @@ struct Parallel {
   long dem_particles_per_thread = 0;  // > 0: dem::Parameters::min_particles_per_thread (0: its default)
 };
 
-// A gauge ([[probe]]), sampled at every record (output.interval) into the series and probes.csv.
+// A gauge ([[probe]]), sampled every output.probe_interval into probes.h5 and probes.csv, and at
+// every record (output.interval) into the series' probe_* columns.
 //   level     liquid column height at (x, y) [m, normal to the bed]: sum of fill over the column (free surface)
 //   pressure  gauge pressure in the cell holding the point [Pa]: rho_ref c_s^2 (rho - 1), the
 //             atmosphere's 0 with the free surface; the plain core's pressure (less rho g.r with

@@ -137,6 +137,7 @@ struct Simulation::FluidRunT final : Simulation::FluidRun {
           const auto u = solver.velocity(c);
           f.velocity.push_back({float(uc.velocity_to_si(u[0])), float(uc.velocity_to_si(u[1])), float(uc.velocity_to_si(u[2]))});
           f.density.push_back(float(rho_ref * solver.fluid_density(c)));
+          f.pressure.push_back(float(probe_pressure(solver.density(c), uc) * solver.fluid_density(c)));
           if (coupled) {
             f.solid.push_back(E[c]);
             f.fines.push_back(fines ? float(coupled->fines().fraction(c)) : 0.0f);
@@ -357,11 +358,17 @@ std::vector<ProbeColumn> Simulation::probe_columns() const {
   return c;
 }
 
+std::vector<double> Simulation::probe_values() const {
+  std::vector<double> v;
+  if (fluid_)
+    for (const auto& p : scene_.probes) fluid_->probe(p, *units_, v);
+  return v;
+}
+
 Record Simulation::record() const {
   Record r;
   r.time = time();
-  if (fluid_)
-    for (const auto& p : scene_.probes) fluid_->probe(p, *units_, r.probes);
+  r.probes = probe_values();
   if (fluid_) {
     fluid_->fill(r, *units_, int(wall_names_.size()));
     r.mass_error = (fluid_->mass() - mass0_) / mass0_;

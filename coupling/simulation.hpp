@@ -69,6 +69,7 @@ struct FluidFrame {
   std::array<double, 3> origin{};
   std::vector<std::array<int, 3>> ijk;
   std::vector<float> fill, density;            // -, kg/m^3 (rho_f of the cell, with its fines)
+  std::vector<float> pressure;                 // Pa, gauge (the atmosphere 0), as a pressure probe reads it
   std::vector<float> fines, solid;             // fines fraction v, PSM solid fraction E (coupled runs only)
   std::vector<std::array<float, 3>> velocity;  // m/s
 };
@@ -102,6 +103,7 @@ class Simulation {
   void step();
   Record record() const;                 // also runs the watchdog (throws WatchdogError)
   std::vector<ProbeColumn> probe_columns() const;  // the columns of Record::probes
+  std::vector<double> probe_values() const;        // Record::probes alone (no watchdog, no global sums)
   // Checkpoints (issue 9, coupling/checkpoint.hpp): the whole state of the enabled solvers; restore
   // into a Simulation built from the same scene, which then continues bit for bit.
   void save_state(io::StateWriter& w) const;

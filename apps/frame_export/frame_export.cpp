@@ -46,6 +46,7 @@ void write_vdb_frame(const coupling::Simulation& sim, const std::string& path, c
     v.voxels = ff.ijk;
     v.add_scalar("fill", ff.fill);
     v.add_scalar("density", ff.density, "kg/m^3");
+    v.add_scalar("pressure", ff.pressure, "Pa");
     v.add_vector("velocity", world(dom, ff.velocity), "m/s");
     if (!ff.fines.empty()) v.add_scalar("fines", ff.fines);
     if (!ff.solid.empty()) v.add_scalar("solid_fraction", ff.solid);
@@ -102,6 +103,7 @@ void append_fluid_mesh(std::vector<io::FrameArray>& a, const coupling::FluidFram
   };
   scalar("fill", "1", ff.fill);
   scalar("density", "kg/m^3", ff.density);
+  scalar("pressure", "Pa", ff.pressure);
   scalar("fines", "1", ff.fines);
   scalar("solid_fraction", "1", ff.solid);
   io::FrameArray vel{"fluid/velocity", "m/s", n, 3, {}, {}};

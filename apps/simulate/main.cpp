@@ -16,6 +16,7 @@
 
 #include "apps/frame_export/frame_export.hpp"
 #include "io/csv_columns.hpp"
+#include "apps/frame_export/probe_log.hpp"
 #include "coupling/progress.hpp"
 #include "coupling/simulation.hpp"
 #include "io/output_dir.hpp"
@@ -107,8 +108,8 @@ int main(int argc, char** argv) {
     for (const auto& w : sim->solid_wall_names())
       for (const char* ax : {"x", "y", "z"}) cols.push_back({"solid_force_" + w + "_" + ax, "N", "particle contact force on wall " + w});
   }
-  const auto probe_cols = sim->probe_columns();  // [[probe]]: columns of the series and of probes.csv
-  for (const auto& c : probe_cols) cols.push_back({c.name, c.unit, c.description});
+  // [[probe]]: columns of the series at every record; probes.h5/.csv on their own clock (apps/frame_export/probe_log.hpp)
+  for (const auto& c : sim->probe_columns()) cols.push_back({c.name, c.unit, c.description});
   const std::string series_path = out + "/series.h5";
   int status = 0;
   try {
@@ -118,16 +119,10 @@ int main(int argc, char** argv) {
     const bool resumed = !run.columns.empty();
     if (resumed && names != run.columns) throw io::IoError(series_path + ": the checkpoint's series has other columns than this build writes");
     run.columns = names;
-    io::CsvColumns probes_csv;
-    if (!probe_cols.empty()) {
-      std::vector<std::string> pn, pu;
-      for (const auto& c : probe_cols) pn.push_back(c.name), pu.push_back(c.unit);
-      probes_csv = io::CsvColumns(out + "/probes.csv", pn, pu);
-    }
+    coupling::ProbeLog probes(out, *sim, sc.output.probe_interval, run, {{"scene", sc.name}, {"scene_file", scene_path}});
     for (std::size_t k = 0; k < run.rows(); ++k) {  // the series up to the checkpoint, as it was then
       const std::vector<double> row(run.series.begin() + k * names.size(), run.series.begin() + (k + 1) * names.size());
       series.append(row);
-      if (!probe_cols.empty()) probes_csv.row(row[0], std::vector<double>(row.end() - long(probe_cols.size()), row.end()));
     }
     coupling::Progress progress(sc.time.end, sim->has_fluid() ? "MLUPS" : "M particle-steps/s");
     const long every = std::max(1L, long(std::llround(uc.time_to_steps(sc.output.interval))));
@@ -147,7 +142,6 @@ int main(int argc, char** argv) {
       }
       row.insert(row.end(), r.probes.begin(), r.probes.end());
       series.append(row);
-      if (!probe_cols.empty()) probes_csv.row(r.time, r.probes);
       if (scheduled) run.series.insert(run.series.end(), row.begin(), row.end());
       char extra[128];
       if (sim->has_fluid())
@@ -197,6 +191,7 @@ int main(int argc, char** argv) {
     try {
       if (!resumed) {
         write_record();
+        probes.sample(*sim);
         write_frame();
         write_vdb();
       }
@@ -217,6 +212,7 @@ int main(int argc, char** argv) {
         }
         sim->step();
         if (sim->steps_done() % every == 0 || sim->steps_done() == sim->total_steps()) write_record();
+        probes.after_step(*sim);
         write_frame();
         write_vdb();
         if (sc.checkpoint.enabled() && can_checkpoint && sim->steps_done() < sim->total_steps() &&
@@ -238,6 +234,7 @@ int main(int argc, char** argv) {
     }
     progress.finish();
     series.close();
+    probes.close();
     if (status == 0 && sc.output.profile && sim->has_fluid()) {
       const auto p = sim->profile();
       io::write_arrays_atomically(out + "/profile.h5", {{"z", "m", p.z}, {"u_x", "m/s", p.u_x}},

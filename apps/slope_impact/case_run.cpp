@@ -11,6 +11,7 @@
 #include "io/csv_columns.hpp"
 #include "coupling/progress.hpp"
 #include "coupling/checkpoint.hpp"
+#include "apps/frame_export/probe_log.hpp"
 #include "io/checkpoint.hpp"
 #include "io/time_series.hpp"
 
@@ -92,15 +93,8 @@ CaseSeries run_case(const scene::Scene& sc, const std::string& out, const RunOpt
       {"max_speed_z", "m", "z of that cell's centre (normal to the bed)"},
       {"max_speed_fill", "1", "fill of that cell (1 liquid, below 1 interface)"},
       {"wall_time", "s", "wall-clock time since the start"}};
-  const auto probe_cols = sim.probe_columns();  // the scene's [[probe]] gauges: series columns and probes.csv
-  std::vector<std::string> probe_names, probe_units;
-  for (const auto& c : probe_cols) {
-    cols.push_back({c.name, c.unit, c.description});
-    probe_names.push_back(c.name);
-    probe_units.push_back(c.unit);
-  }
-  io::CsvColumns probes_csv;
-  if (!probe_cols.empty()) probes_csv = io::CsvColumns(out + "/probes.csv", probe_names, probe_units);
+  // the scene's [[probe]] gauges: series columns at every record, probes.h5/.csv on their own clock
+  for (const auto& c : sim.probe_columns()) cols.push_back({c.name, c.unit, c.description});
   std::vector<std::string> names;
   for (const auto& c : cols) names.push_back(c.name);
   coupling::RunState run;  // what a checkpoint holds besides the solvers (coupling/checkpoint.hpp)
@@ -122,6 +116,7 @@ CaseSeries run_case(const scene::Scene& sc, const std::string& out, const RunOpt
     run.columns = names;
   }
   io::TimeSeriesWriter series(out + "/series.h5", cols, {{"scene", sc.name}, {"case", opt.label}});
+  coupling::ProbeLog probes(out, sim, sc.output.probe_interval, run, {{"scene", sc.name}, {"case", opt.label}});
   coupling::Progress progress(sc.time.end, sim.has_fluid() ? "MLUPS" : "M particle-steps/s");
   const long steps0 = sim.steps_done();
   const double wall0 = run.wall_time;
@@ -146,7 +141,6 @@ CaseSeries run_case(const scene::Scene& sc, const std::string& out, const RunOpt
     const std::vector<double> row(run.series.begin() + long(k * names.size()), run.series.begin() + long((k + 1) * names.size()));
     series.append(row);
     keep(row);
-    if (!probe_cols.empty()) probes_csv.row(row[0], std::vector<double>(row.end() - long(probe_cols.size()), row.end()));
   }
   if (opt.resume && run.app.size() == 2) {  // the last record's time and barrier impulse (the solid force is their rate)
     last_t = run.app[0];
@@ -174,7 +168,6 @@ CaseSeries run_case(const scene::Scene& sc, const std::string& out, const RunOpt
     row.insert(row.end(), r.probes.begin(), r.probes.end());
     series.append(row);
     run.series.insert(run.series.end(), row.begin(), row.end());
-    if (!probe_cols.empty()) probes_csv.row(r.time, r.probes);
     keep(row);
     char extra[160];
     std::snprintf(extra, sizeof extra, "%.0f particles, %.0f broken | F %.3g kN | front %.2f m | mass err %.1e", r.particles,
@@ -218,6 +211,7 @@ CaseSeries run_case(const scene::Scene& sc, const std::string& out, const RunOpt
   std::filesystem::create_directories(checkpoint_dir(out));
   if (!opt.resume) {
     record();
+    probes.sample(sim);
     frame();
   }
   while (sim.steps_done() < sim.total_steps()) {
@@ -225,6 +219,7 @@ CaseSeries run_case(const scene::Scene& sc, const std::string& out, const RunOpt
       const std::string path = checkpoint();
       progress.finish();
       series.close();
+      probes.close();
       throw Stopped(opt.label + ": stopped at t = " + std::to_string(sim.time()) + " s (step " + std::to_string(sim.steps_done()) +
                         "); the outputs so far are complete",
                     path);
@@ -232,12 +227,14 @@ CaseSeries run_case(const scene::Scene& sc, const std::string& out, const RunOpt
     sim.step();
     const bool recorded = sim.steps_done() % every == 0 || sim.steps_done() == sim.total_steps();
     if (recorded) record();
+    probes.after_step(sim);
     if (sim.steps_done() % frame_every == 0) frame();
     if (recorded && sc.checkpoint.enabled() && sim.steps_done() < sim.total_steps() && clock.due(sim.time(), progress.elapsed()))
       checkpoint();
   }
   progress.finish();
   series.close();
+  probes.close();
   cs.wall_time = wall0 + progress.elapsed();
   cs.steps = sim.steps_done();
   cs.stages = sim.stage_times();

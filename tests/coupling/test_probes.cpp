@@ -9,8 +9,15 @@
 #include <cstdio>
 #include <string>
 
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "apps/frame_export/probe_log.hpp"
 #include "coupling/scene.hpp"
 #include "coupling/simulation.hpp"
+#include "io/time_series.hpp"
 
 namespace {
 
@@ -105,4 +112,63 @@ TEST(Probes, BadEntriesAreRefusedNamingTheKey) {
   refused("[[probe]]\nname = \"a\"\nkind = \"level\"\nposition = [0.05, 0.02, 0.0]\npatch = [0.1, 0.1, 0.0]\n", "probe[0].patch");
   refused("[[probe]]\nname = \"a\"\nkind = \"pressure\"\nposition = [0.05, 0.02, 0.05]\npatch = [-0.1, 0.1, 0.0]\n",
           "probe[0].patch");
+  refused("[output]\nprobe_interval = 0.01\n", "output.probe_interval");  // nothing to sample
+  refused("[output]\nprobe_interval = -0.01\n[[probe]]\nname = \"a\"\nkind = \"level\"\nposition = [0.05, 0.02, 0.0]\n",
+          "output.probe_interval");
+}
+
+// The probes' own clock (output.probe_interval, apps/frame_export/probe_log.hpp): probes.h5 and probes.csv
+// get a row at t = 0 and every probe_interval (in whole steps), with the values the Simulation
+// gives at those steps; the series' record interval is another clock. 0.4 s of the column at
+// probe_interval 0.01 s: 41 rows.
+TEST(Probes, TheProbeLogSamplesOnItsOwnClockIntoProbesH5AndCsv) {
+  const std::string text = column_scene("[output]\ninterval = 0.1\nprobe_interval = 0.01\n" + kProbes);
+  const auto sc = parse(text);
+  EXPECT_DOUBLE_EQ(sc.output.probe_interval, 0.01);
+  EXPECT_DOUBLE_EQ(parse(column_scene(kProbes)).output.probe_interval, parse(column_scene(kProbes)).output.interval);
+  coupling::Simulation sim(sc);
+  const auto dir = std::filesystem::temp_directory_path() / ("debris_probe_log_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  coupling::RunState run;
+  std::vector<std::vector<double>> expected;  // time and values, taken independently at the same steps
+  {
+    coupling::ProbeLog log(dir.string(), sim, sc.output.probe_interval, run, {{"scene", "column"}});
+    ASSERT_TRUE(log.enabled());
+    const long every = log.every();
+    EXPECT_EQ(every, std::lround(0.01 / sim.units().dt()));
+    log.sample(sim);
+    auto take = [&] {
+      std::vector<double> row = {sim.time()};
+      const auto v = sim.record().probes;
+      row.insert(row.end(), v.begin(), v.end());
+      expected.push_back(row);
+    };
+    take();
+    while (sim.time() < 0.4 - 1e-9) {
+      sim.step();
+      log.after_step(sim);
+      if (sim.steps_done() % every == 0) take();
+    }
+    log.close();
+  }
+  ASSERT_EQ(expected.size(), 41u);
+  const auto t = io::read_column((dir / "probes.h5").string(), "time");
+  const auto deep = io::read_column((dir / "probes.h5").string(), "probe_deep_p");
+  ASSERT_EQ(t.size(), expected.size());
+  ASSERT_EQ(deep.size(), expected.size());
+  for (std::size_t k = 0; k < t.size(); ++k) {
+    EXPECT_EQ(t[k], expected[k][0]);
+    EXPECT_EQ(deep[k], expected[k][2]);  // time, gauge level, deep pressure, ...
+  }
+  EXPECT_NEAR(t[1] - t[0], 0.01, 0.5 * sim.units().dt());
+  EXPECT_EQ(run.probe_series.size(), expected.size() * (1 + sim.probe_columns().size()));
+  std::ifstream csv(dir / "probes.csv");
+  std::string header;
+  std::getline(csv, header);
+  EXPECT_EQ(header.rfind("time [s],probe_gauge_level [m],probe_deep_p [Pa]", 0), 0u) << header;
+  std::size_t lines = 0;
+  for (std::string l; std::getline(csv, l);) ++lines;
+  EXPECT_EQ(lines, expected.size());
+  std::filesystem::remove_all(dir);
 }

@@ -52,7 +52,7 @@ TEST(XdmfFrames, CoupledMiniatureFramesOpenAsParaViewReadsThemInTheWorldFrame) {
   frames::write_field_frame(sim, (dir / "frames").string(), 1, xdmf.string());
   const std::string text = slurp(xdmf);
   for (const char* want : {"Name=\"fluid\"", "Name=\"particles\"", "TopologyType=\"Hexahedron\"", "TopologyType=\"Polyvertex\"",
-                           "Name=\"fill\"", "Name=\"velocity\"", "Name=\"density\"", "Name=\"fines\"", "Name=\"solid_fraction\"",
+                           "Name=\"fill\"", "Name=\"velocity\"", "Name=\"density\"", "Name=\"pressure\"", "Name=\"fines\"", "Name=\"solid_fraction\"",
                            "Name=\"radius\"", "Name=\"type\""})
     EXPECT_NE(text.find(want), std::string::npos) << want << " missing in\n" << text;
   EXPECT_EQ(check(xdmf, s.domain.slope_deg, s.domain.dx), 0) << slurp(xdmf.string() + ".log");

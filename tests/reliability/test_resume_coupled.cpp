@@ -32,6 +32,8 @@ void expect_bitwise_resume(const std::string& name, const std::string& fines, co
   ASSERT_NO_FATAL_FAILURE(full_and_resumed(dir, mini_scene(fines, extra), "0.15"));
   EXPECT_EQ(difference(dir / "full/series.h5", dir / "half/series.h5"), "");
   EXPECT_EQ(difference(dir / "full/profile.h5", dir / "half/profile.h5"), "");
+  EXPECT_EQ(difference(dir / "full/probes.h5", dir / "half/probes.h5"), "");  // the mini scene's gauges
+  EXPECT_EQ(slurp(dir / "full/probes.csv"), slurp(dir / "half/probes.csv"));
   const auto half = io::list_checkpoints((dir / "half/checkpoints").string());
   ASSERT_EQ(half.size(), 2u);  // t = 0.25 (newest) and the stop at 0.15
   {
@@ -77,9 +79,13 @@ void expect_closed_box_resume(const std::string& name, const std::string& rheolo
   replace(t, "free_surface = true\n", "free_surface = false\n");
   replace(t, "[[fluid.liquid]]\nmin = [0.0, 0.0, 0.0]\nmax = [0.2, 0.12, 0.12]\n", "");
   replace(t, "max_mass_drift = 1e-6", "max_mass_drift = 1e-10");
+  // no surface to take a level under: the gauge reads the velocity there
+  replace(t, "kind = \"level\"\nposition = [0.4, 0.06, 0.0]", "kind = \"velocity\"\nposition = [0.4, 0.06, 0.05]");
   const auto dir = fresh_dir(name);
   ASSERT_NO_FATAL_FAILURE(full_and_resumed(dir, t, "0.15"));
   EXPECT_EQ(difference(dir / "full/series.h5", dir / "half/series.h5"), "");
+  EXPECT_EQ(difference(dir / "full/probes.h5", dir / "half/probes.h5"), "");
+  EXPECT_EQ(slurp(dir / "full/probes.csv"), slurp(dir / "half/probes.csv"));
   const auto half = io::list_checkpoints((dir / "half/checkpoints").string());
   ASSERT_EQ(half.size(), 2u);
   {

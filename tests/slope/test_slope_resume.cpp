@@ -51,6 +51,11 @@ std::vector<std::string> frame_files(const fs::path& dir) {
 
 void expect_same_outputs(const fs::path& full, const fs::path& resumed) {
   EXPECT_EQ(difference(full / "series.h5", resumed / "series.h5"), "");
+  EXPECT_EQ(fs::exists(full / "probes.h5"), fs::exists(resumed / "probes.h5"));
+  if (fs::exists(full / "probes.h5")) {  // the gauges on their own clock (output.probe_interval)
+    EXPECT_EQ(difference(full / "probes.h5", resumed / "probes.h5"), "");
+    EXPECT_EQ(slurp(full / "probes.csv"), slurp(resumed / "probes.csv"));
+  }
   const std::string a = summary_without_wall_time(full / "summary.csv"), b = summary_without_wall_time(resumed / "summary.csv");
   EXPECT_FALSE(a.empty());
   EXPECT_EQ(a, b);
