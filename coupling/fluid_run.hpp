@@ -40,6 +40,8 @@ struct Simulation::FluidRun {
   virtual FluidFrame frame(const lbm::UnitConverter&) const { return {}; }
   virtual void save(io::StateWriter&) const { throw SimulationError("checkpoints of this fluid are not available yet"); }
   virtual void restore(const io::StateReader&) { throw SimulationError("checkpoints of this fluid are not available yet"); }
+  // The walls whose impulse the run sums every step (Record::wall_impulses; default every wall).
+  virtual void track_walls(const std::vector<int>&) {}
   // Coupled to the particles: step() then also advances the DEM (sub-cycled) and the fines.
   virtual bool couples_particles() const { return false; }
   // Wall time per stage of the coupled step so far (empty when not coupled).

@@ -59,6 +59,7 @@ struct FreeSurfaceRunT final : Simulation::FluidRun {
     else solver.step();
   }
   bool couples_particles() const override { return bool(coupled); }
+  void track_walls(const std::vector<int>& walls) override { solver.track_wall_impulse(walls); }
   double liquid_depth(int x, const lbm::UnitConverter& uc) const override {
     const lbm::Grid& g = solver.grid();
     if (x < 1 || x > g.nx) return 0.0;
@@ -149,6 +150,10 @@ struct FreeSurfaceRunT final : Simulation::FluidRun {
     const auto forces = solver.wall_forces(std::min(nwalls, solver.geometry().wall_count()));  // one pass
     for (std::size_t w = 0; w < forces.size(); ++w)
       r.wall_forces[w] = {uc.force_to_si(forces[w][0]), uc.force_to_si(forces[w][1]), uc.force_to_si(forces[w][2])};
+    r.wall_impulses.assign(std::size_t(nwalls), {0.0, 0.0, 0.0});
+    const auto& imp = solver.wall_impulse();
+    for (std::size_t w = 0; w < imp.size() && w < std::size_t(nwalls); ++w)
+      for (int d = 0; d < 3; ++d) r.wall_impulses[w][std::size_t(d)] = uc.force_to_si(imp[w][std::size_t(d)]) * uc.dt();
     if (coupled && coupled->fines().mode() != fines::Mode::off) {
       record_fines(r, coupled->fines());
       if (!yield.empty()) {
@@ -259,6 +264,9 @@ void finish_free_surface_run(std::unique_ptr<Run> run, const FreeSurfaceRunSpec&
     rho = 1.0 + 3.0 * std::max(gz, 0.0) * (top - c[2]) / dx;
     u = fill > 0 ? u0 : std::array<double, 3>{0.0, 0.0, 0.0};
   });
+  std::vector<int> walls(std::size_t(std::max(spec.walls, 0)));  // every wall's impulse (Record::wall_impulses)
+  for (std::size_t w = 0; w < walls.size(); ++w) walls[w] = int(w);
+  run->solver.track_wall_impulse(walls);
   if (spec.dem) run->coupled = std::make_unique<CoupledStepT<typename Run::Solver>>(run->solver, *spec.dem, uc, spec.coupling);
   out = std::move(run);
 }

@@ -111,9 +111,12 @@ struct Simulation::FluidRunT final : Simulation::FluidRun {
     r.mean_velocity_x = n ? uc.velocity_to_si(ux / double(n)) : 0.0;
     r.max_speed = uc.velocity_to_si(umax);
     r.wall_forces.resize(walls);
+    r.wall_impulses.assign(std::size_t(walls), {0.0, 0.0, 0.0});
     for (int w = 0; w < walls && w < solver.geometry().wall_count(); ++w) {
       const auto& f = solver.wall_force(w);
       r.wall_forces[w] = {uc.force_to_si(f[0]), uc.force_to_si(f[1]), uc.force_to_si(f[2])};
+      const auto& i = solver.wall_impulse(w);
+      r.wall_impulses[std::size_t(w)] = {uc.force_to_si(i[0]) * uc.dt(), uc.force_to_si(i[1]) * uc.dt(), uc.force_to_si(i[2]) * uc.dt()};
     }
     if (coupled) record_fines(r, coupled->fines());
   }
@@ -356,6 +359,16 @@ std::vector<ProbeColumn> Simulation::probe_columns() const {
       for (const char* ax : {"x", "y", "z"}) c.push_back({n + "_u" + ax, "m/s", std::string("fluid velocity u_") + ax + at});
   }
   return c;
+}
+
+void Simulation::track_wall_impulse(const std::vector<std::string>& walls) {
+  std::vector<int> ids;
+  for (const auto& n : walls) {
+    const auto it = std::find(wall_names_.begin(), wall_names_.end(), n);
+    if (it == wall_names_.end()) throw SimulationError(scene_.file + ": no wall named '" + n + "' to track");
+    ids.push_back(int(it - wall_names_.begin()));
+  }
+  if (fluid_) fluid_->track_walls(ids);
 }
 
 std::vector<double> Simulation::probe_values() const {

@@ -34,7 +34,12 @@ struct Record {
   double max_speed_fill = 1;             // fill of the fastest cell (free surface; 1 for a plain fluid)
   double mass_error = 0;                 // relative to the initial fluid mass
   double tau_capped = 0, tau_clamped = 0;  // rheology: cells at the viscosity cap / with tau clamped
-  std::vector<std::array<double, 3>> wall_forces;  // N, fluid on each wall
+  std::vector<std::array<double, 3>> wall_forces;  // N, fluid on each wall, this step (alternates step by step: see below)
+  // N s, the momentum the fluid gave each wall since t = 0 (summed every step): the mean fluid force
+  // over a record interval is the difference of two over the interval's length. Use it for loads:
+  // a single step's force carries a period-2 oscillation (lbm/free_surface/free_surface_solver.hpp,
+  // track_wall_impulse) that a record every n-th step turns into a bias.
+  std::vector<std::array<double, 3>> wall_impulses;
   // Particles (when enabled): solid load on each DEM wall, counts, front
   std::vector<std::array<double, 3>> solid_wall_forces;  // N
   std::vector<std::array<double, 3>> solid_wall_impulses;  // N s, time integral of the above since t = 0
@@ -102,6 +107,10 @@ class Simulation {
 
   void step();
   Record record() const;                 // also runs the watchdog (throws WatchdogError)
+  // Sums the impulse (Record::wall_impulses) of the named walls only, the others read 0: a pass over
+  // fewer cells per step (free surface; the plain core sums every wall at no cost). Before the first
+  // step, and the same before a restore as before the save. Unknown names: SimulationError.
+  void track_wall_impulse(const std::vector<std::string>& walls);
   std::vector<ProbeColumn> probe_columns() const;  // the columns of Record::probes
   std::vector<double> probe_values() const;        // Record::probes alone (no watchdog, no global sums)
   // Checkpoints (issue 9, coupling/checkpoint.hpp): the whole state of the enabled solvers; restore

@@ -9,6 +9,7 @@ BounceBack::BounceBack(const Geometry& geo) {
   const Grid& g = geo.grid();
   wall_u_.assign(geo.wall_count(), {0.0, 0.0, 0.0});
   force_.assign(geo.wall_count(), {0.0, 0.0, 0.0});
+  impulse_ = force_;
   for (int z = 1; z <= g.nz; ++z)
     for (int y = 1; y <= g.ny; ++y)
       for (int x = 1; x <= g.nx; ++x) {
@@ -80,6 +81,7 @@ void BounceBack::apply(Populations<T>& f) {
     for (int t = 0; t < threads; ++t)
       for (int d = 0; d < 3; ++d) s[d] += partial_[(std::size_t(t) * nw + wl) * 3 + d];
     force_[wl] = s;
+    for (int d = 0; d < 3; ++d) impulse_[wl][std::size_t(d)] += s[std::size_t(d)];
   }
 }
 

@@ -34,6 +34,11 @@ class BounceBack {
 
   // Force on wall w during the last apply(), lattice units.
   const std::array<double, 3>& force(int w) const { return force_.at(w); }
+  // The momentum wall w took over every apply() so far (lattice units x steps): a record's mean
+  // force over its interval is the difference of two (free_surface_solver.hpp, track_wall_impulse).
+  const std::array<double, 3>& impulse(int w) const { return impulse_.at(w); }
+  const std::vector<std::array<double, 3>>& impulses() const { return impulse_; }  // checkpoints
+  std::vector<std::array<double, 3>>& impulses() { return impulse_; }
 
  private:
   struct Links {
@@ -43,7 +48,7 @@ class BounceBack {
   };
   std::array<Links, d3q19::Q> links_;
   std::vector<std::array<double, 3>> wall_u_;
-  std::vector<std::array<double, 3>> force_;
+  std::vector<std::array<double, 3>> force_, impulse_;
   std::vector<double> partial_;  // per thread, per wall, per component
 };
 

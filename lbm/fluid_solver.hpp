@@ -60,6 +60,8 @@ class FluidSolver {
   // Force the fluid exerted on wall w during the last step (momentum exchange, lattice units).
   const std::array<double, 3>& wall_force(int w) const { return bounce_back_.force(w); }
   void set_wall_velocity(int w, std::array<double, 3> u) { bounce_back_.set_wall_velocity(w, u); }
+  // The momentum wall w took over every step so far (lattice units x steps).
+  const std::array<double, 3>& wall_impulse(int w) const { return bounce_back_.impulse(w); }
 
   // Per-cell relaxation time (only when params.per_cell_tau); set_tau keeps 1/tau inside.
   bool has_tau_field() const { return !omega_.empty(); }

@@ -4,7 +4,8 @@
 // io::StateReader; lbm/ does not depend on io/). Saved: the 19 current population arrays (every
 // cell, ghosts included: the next step reads nothing else that a step wrote), the per-cell tau,
 // the rheology fields (state bits, viscosity multiplier, density) and the step count. The second
-// buffer is fully rewritten before it is read; wall forces are recomputed by the next step.
+// buffer is fully rewritten before it is read; wall forces are recomputed by the next step, the
+// walls' impulses so far are saved.
 #include <cstdio>
 #include <string>
 
@@ -29,6 +30,8 @@ void FluidSolver<T>::save_state(Archive& a, const std::string& prefix) const {
   a.put(prefix + "/viscosity_multiplier", rheo_.multiplier);
   a.put(prefix + "/fluid_density", rheo_.density);
   a.put_value(prefix + "/steps", std::int64_t(steps_));
+  const auto& imp = bounce_back_.impulses();
+  if (!imp.empty()) a.put(prefix + "/wall_impulse", imp.front().data(), 3 * imp.size());
 }
 
 template <class T>
@@ -41,6 +44,8 @@ void FluidSolver<T>::restore_state(const Archive& a, const std::string& prefix) 
   a.get(prefix + "/viscosity_multiplier", rheo_.multiplier.data(), rheo_.multiplier.size());
   a.get(prefix + "/fluid_density", rheo_.density.data(), rheo_.density.size());
   steps_ = long(a.template value<std::int64_t>(prefix + "/steps"));
+  auto& imp = bounce_back_.impulses();
+  if (!imp.empty()) a.get(prefix + "/wall_impulse", imp.front().data(), 3 * imp.size());
 }
 
 }  // namespace lbm

@@ -92,7 +92,8 @@ int main(int argc, char** argv) {
       {"mass_error", "1", "relative change of the fluid mass"},
       {"wall_time", "s", "wall-clock time since the start"}};
   for (const auto& w : sim->wall_names())
-    for (const char* ax : {"x", "y", "z"}) cols.push_back({"force_" + w + "_" + ax, "N", "fluid force on wall " + w});
+    for (const char* ax : {"x", "y", "z"})
+      cols.push_back({"force_" + w + "_" + ax, "N", "fluid force on wall " + w + " (mean over the record interval)"});
   if (sim->has_fluid()) {
     cols.push_back({"front_x_liquid", "m", "free surface: farthest cell with fill >= 1/2"});
     cols.push_back({"tau_capped", "1", "cells at the viscosity cap (unyielded) in the last step"});
@@ -130,10 +131,20 @@ int main(int argc, char** argv) {
     const double wall0 = run.wall_time;
     coupling::CheckpointClock clock(sc.checkpoint, run.next_checkpoint, 0.0);
     // scheduled records also go into the checkpointed series; the extra record at a stop does not
+    // The fluid loads are means over the record interval, the rate of each wall's impulse since the
+    // last scheduled record (a single step's force alternates: coupling::Record::wall_impulses);
+    // run.app holds that record's time and impulses (3 per wall) for a resume.
     auto write_record = [&](bool scheduled = true) {
       const auto r = sim->record();
       std::vector<double> row = {r.time, r.kinetic_energy, r.mean_velocity_x, r.max_speed, r.mass_error, wall0 + progress.elapsed()};
-      for (const auto& f : r.wall_forces) row.insert(row.end(), f.begin(), f.end());
+      const bool interval = run.app.size() == 1 + 3 * r.wall_impulses.size() && r.time > run.app[0];
+      for (std::size_t w = 0; w < r.wall_forces.size(); ++w)
+        for (std::size_t d = 0; d < 3; ++d)
+          row.push_back(interval ? (r.wall_impulses[w][d] - run.app[1 + 3 * w + d]) / (r.time - run.app[0]) : r.wall_forces[w][d]);
+      if (scheduled && sim->has_fluid()) {
+        run.app = {r.time};
+        for (const auto& i : r.wall_impulses) run.app.insert(run.app.end(), i.begin(), i.end());
+      }
       if (sim->has_fluid()) row.insert(row.end(), {r.front_x_liquid, r.tau_capped, r.tau_clamped});
       if (sim->has_particles()) {
         row.insert(row.end(), {r.kinetic_energy_solid, r.particles, r.broken_volume, r.solid_volume, r.front_x});

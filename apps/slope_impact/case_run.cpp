@@ -56,6 +56,7 @@ CaseSeries run_case(const scene::Scene& sc, const std::string& out, const RunOpt
   cs.bulk_density = (m_solid + sc.fluid.density * cs.water_volume) / v_mix;
 
   const int wf = find(sim.wall_names(), "barrier"), ws = find(sim.solid_wall_names(), "barrier");
+  if (wf >= 0) sim.track_wall_impulse({"barrier"});  // the only fluid load the case records
   const double n0 = sim.dem_system() ? double(sim.dem_system()->particles().size()) : 0.0;
   std::fprintf(stderr, "slope_impact: %s: %ld fluid steps, threads: %d", opt.label.c_str(), sim.total_steps(), omp_get_max_threads());
   if (sim.has_fluid())
@@ -66,7 +67,7 @@ CaseSeries run_case(const scene::Scene& sc, const std::string& out, const RunOpt
 
   std::vector<io::TimeSeriesWriter::Column> cols = {
       {"time", "s", "simulated time"},
-      {"force_fluid", "N", "fluid force on the barrier, normal to it (momentum exchange)"},
+      {"force_fluid", "N", "fluid force on the barrier, normal to it (momentum exchange, mean over the record interval)"},
       {"force_solid", "N", "particle contact force on the barrier, normal to it (mean over the record interval)"},
       {"force_total", "N", "force_fluid + force_solid"},
       {"front", "m", "mixture front: the farther of the liquid and the granular front"},
@@ -142,13 +143,22 @@ CaseSeries run_case(const scene::Scene& sc, const std::string& out, const RunOpt
     series.append(row);
     keep(row);
   }
-  if (opt.resume && run.app.size() == 2) {  // the last record's time and barrier impulse (the solid force is their rate)
+  // the last record's time and barrier impulses, solid and fluid: each load is the mean over the
+  // record interval, the impulse's rate (a single fluid step's force alternates: Record::wall_impulses)
+  double last_fluid_impulse = 0.0;
+  if (opt.resume && run.app.size() == 3) {
     last_t = run.app[0];
     last_impulse = run.app[1];
+    last_fluid_impulse = run.app[2];
   }
   auto record = [&] {
     const auto r = sim.record();
-    const double ff = wf >= 0 ? r.wall_forces[std::size_t(wf)][0] : 0.0;
+    double ff = wf >= 0 ? r.wall_forces[std::size_t(wf)][0] : 0.0;  // the first record: this step's
+    if (wf >= 0 && r.time > last_t) {
+      const double imp = r.wall_impulses[std::size_t(wf)][0];
+      ff = (imp - last_fluid_impulse) / (r.time - last_t);
+      last_fluid_impulse = imp;
+    }
     double fs = 0.0;
     if (ws >= 0) {
       const double imp = r.solid_wall_impulses[std::size_t(ws)][0];
@@ -196,7 +206,7 @@ CaseSeries run_case(const scene::Scene& sc, const std::string& out, const RunOpt
     clock.written(sim.time(), progress.elapsed());
     run.next_checkpoint = clock.next_time();
     run.vdb_frames = frames;
-    run.app = {last_t, last_impulse};
+    run.app = {last_t, last_impulse, last_fluid_impulse};
     run.wall_time = wall0 + progress.elapsed();
     const std::string path = io::checkpoint_file(checkpoint_dir(out), sim.steps_done());
     const double w0 = progress.elapsed();

@@ -191,6 +191,16 @@ class FreeSurfaceSolver {
   // The same for walls 0 .. count-1 in one pass over the cells next to a wall (each wall's sum in
   // the order wall_force takes: the same bits).
   std::vector<std::array<double, 3>> wall_forces(int count) const;
+  // The momentum given to walls 0 .. count-1, summed over every step from now on (wall_forces of
+  // each step's end state, lattice units x steps; issue 24, cause 5). The force of one step
+  // alternates from step to step: where the flow is resolved little (tau near 1/2) the
+  // non-equilibrium part flips sign with omega near 2, and on the slope case the barrier's force of
+  // one step lay -340 N and the next +1650 N around a pressure load of 600 N. A record every n-th
+  // step saw one phase only, which biased the load by hundreds of newtons (the "suction" of earlier
+  // slope runs). The impulse over a record interval is the momentum the wall took, without that
+  // bias. `walls` lists the walls to track (the others stay 0): the cost is a pass over their cells.
+  void track_wall_impulse(const std::vector<int>& walls);
+  const std::vector<std::array<double, 3>>& wall_impulse() const { return impulse_; }
 
   // Calls fn(cell, x, y, z) for every liquid and interface cell (interior coordinates).
   template <class Fn>
@@ -291,6 +301,25 @@ class FreeSurfaceSolver {
   std::array<std::vector<T>, 3> u_;
   std::vector<std::uint8_t> row_active_;  // per (y,z) row of the grid
   std::vector<std::uint8_t> near_wall_;   // 1 where a link may end in a wall (static; see setup)
+  // Tracked walls (track_wall_impulse): their links, grouped by cell, and the momentum so far.
+  struct ImpulseCell {
+    std::size_t cell;
+    std::uint32_t first, count;  // into impulse_links_
+  };
+  struct ImpulseLink {
+    std::uint8_t i;
+    std::array<std::uint16_t, 3> receiver;  // wall taking each component (kPadding: none)
+  };
+  std::vector<ImpulseCell> impulse_cells_;
+  std::vector<ImpulseLink> impulse_links_;
+  std::vector<std::array<double, 3>> impulse_;
+  void accumulate_wall_impulse();
+  // The wall receiving component d of link i of the cell at x (Geometry::kPadding: none), and the
+  // gauge momentum the link carries to it in one step (wall_forces and the impulse share them).
+  std::uint16_t link_receiver(const std::array<int, 3>& x, int i, int d) const;
+  double link_momentum(std::size_t cell, int i) const {
+    return 2.0 * (double(f_[i][cell]) + d3q19::w[i] * (1.0 - p_.rho_gas)) * fluid_density(cell) * fluid_share(cell);
+  }
   std::vector<Span> spans_;
   std::size_t spans_rows_ = 0, active_cells_ = 0;
   // Periodic ghosts in blocks of consecutive ghosts with consecutive images along x and the same
@@ -459,6 +488,7 @@ void FreeSurfaceSolver<T, Relax>::step() {
   convert_cells();
   distribute_excess();
   finish_step();
+  if (!impulse_cells_.empty()) accumulate_wall_impulse();
   ++steps_;
 }
 
@@ -1070,10 +1100,23 @@ FreeSurfaceInvariants FreeSurfaceSolver<T, Relax>::invariants() const {
 }
 
 template <class T, class Relax>
-std::vector<std::array<double, 3>> FreeSurfaceSolver<T, Relax>::wall_forces(int count) const {
+std::uint16_t FreeSurfaceSolver<T, Relax>::link_receiver(const std::array<int, 3>& x, int i, int d) const {
   using namespace d3q19;
   const Grid& g = grid();
   const int n[3] = {g.nx, g.ny, g.nz};
+  const int p[3] = {x[0] + c[i][0], x[1] + c[i][1], x[2] + c[i][2]};
+  const std::uint16_t wid = geo_.wall(geo_.periodic_image(p[0], p[1], p[2]));
+  if (wid >= Geometry::kPadding || c[i][d] == 0) return Geometry::kPadding;
+  std::uint16_t rec = wid;
+  if (!geo_.periodic()[d] && (p[d] == 0 || p[d] == n[d] + 1)) rec = geo_.face_wall(Face(2 * d + (p[d] == 0 ? 0 : 1)));
+  const bool tangential_at_slip_bed = p_.free_slip_bed && rec == geo_.face_wall(Face::z_min) && d != 2 && p[2] == 0;
+  return tangential_at_slip_bed ? Geometry::kPadding : rec;
+}
+
+template <class T, class Relax>
+std::vector<std::array<double, 3>> FreeSurfaceSolver<T, Relax>::wall_forces(int count) const {
+  using namespace d3q19;
+  const Grid& g = grid();
   std::vector<std::array<double, 3>> F(std::size_t(std::max(count, 0)), std::array<double, 3>{0.0, 0.0, 0.0});
   for (const auto& sp : spans_)
     for (std::uint32_t k = 0; k < sp.length; ++k) {
@@ -1083,23 +1126,59 @@ std::vector<std::array<double, 3>> FreeSurfaceSolver<T, Relax>::wall_forces(int 
       // kinematic formulation: rho_f/rho_ref of the cell; an interface cell pushes with the wetted
       // share of its face, its fill (the side-wall hydrostatic force of a 2-cell layer within 4%,
       // against 13% with full populations: tests/free_surface/test_rest.cpp)
-      const double rf = fluid_density(cell) * fluid_share(cell);
       for (int i = 1; i < Q; ++i) {
-        const int p[3] = {x[0] + c[i][0], x[1] + c[i][1], x[2] + c[i][2]};
-        const std::size_t nb = g.index(p[0], p[1], p[2]);
-        const std::uint16_t wid = geo_.wall(geo_.periodic_image(p[0], p[1], p[2]));
-        if (wid >= Geometry::kPadding) continue;
-        const double mom = 2.0 * (double(f_[i][cell]) + w[i] * (1.0 - p_.rho_gas)) * rf;
+        const double mom = link_momentum(cell, i);
         for (int d = 0; d < 3; ++d) {
-          std::uint16_t rec = wid;
-          if (!geo_.periodic()[d] && (p[d] == 0 || p[d] == n[d] + 1)) rec = geo_.face_wall(Face(2 * d + (p[d] == 0 ? 0 : 1)));
-          const bool tangential_at_slip_bed = p_.free_slip_bed && rec == geo_.face_wall(Face::z_min) && d != 2 && p[2] == 0;
-          if (rec < count && !tangential_at_slip_bed) F[rec][d] += mom * c[i][d];
+          const std::uint16_t rec = link_receiver(x, i, d);
+          if (rec < count) F[rec][d] += mom * c[i][d];
         }
-        (void)nb;
       }
     }
   return F;
+}
+
+template <class T, class Relax>
+void FreeSurfaceSolver<T, Relax>::track_wall_impulse(const std::vector<int>& walls) {
+  using namespace d3q19;
+  const Grid& g = grid();
+  int count = 0;
+  for (int w : walls) count = std::max(count, w + 1);
+  impulse_.assign(std::size_t(count), {0.0, 0.0, 0.0});
+  impulse_cells_.clear();
+  impulse_links_.clear();
+  auto tracked = [&](std::uint16_t rec) { return std::find(walls.begin(), walls.end(), int(rec)) != walls.end(); };
+  for (const auto& sp : static_spans_)  // walls are static: every cell that may ever hold fluid
+    for (std::uint32_t k = 0; k < sp.length; ++k) {
+      const std::size_t cell = sp.start + k;
+      if (!near_wall_[cell]) continue;
+      const auto x = g.coords(cell);
+      const auto first = std::uint32_t(impulse_links_.size());
+      for (int i = 1; i < Q; ++i) {
+        ImpulseLink l{std::uint8_t(i), {Geometry::kPadding, Geometry::kPadding, Geometry::kPadding}};
+        bool any = false;
+        for (int d = 0; d < 3; ++d) {
+          const std::uint16_t rec = link_receiver(x, i, d);
+          if (rec != Geometry::kPadding && tracked(rec)) l.receiver[std::size_t(d)] = rec, any = true;
+        }
+        if (any) impulse_links_.push_back(l);
+      }
+      const auto n = std::uint32_t(impulse_links_.size()) - first;
+      if (n) impulse_cells_.push_back({cell, first, n});
+    }
+}
+
+template <class T, class Relax>
+void FreeSurfaceSolver<T, Relax>::accumulate_wall_impulse() {
+  using namespace d3q19;
+  for (const auto& ic : impulse_cells_) {
+    if (!(flags_[ic.cell] & (fs::kLiquid | fs::kInterface))) continue;
+    for (std::uint32_t k = ic.first; k < ic.first + ic.count; ++k) {
+      const ImpulseLink& l = impulse_links_[k];
+      const double mom = link_momentum(ic.cell, l.i);
+      for (int d = 0; d < 3; ++d)
+        if (l.receiver[std::size_t(d)] != Geometry::kPadding) impulse_[l.receiver[std::size_t(d)]][std::size_t(d)] += mom * c[l.i][d];
+    }
+  }
 }
 
 }  // namespace lbm

@@ -4,7 +4,7 @@
 // io::StateReader). Saved: both population buffers (gas cells keep what the kernel left in the
 // other buffer, so both are state), flags, mass, fill, density, velocity, the active rows and the
 // periodic rows' activity, the excess mass in flight, the last conversion counts and the step
-// count. The work lists (spans) are rebuilt from the flags; the rest is per-step scratch.
+// count, and the wall impulse of the tracked walls. The work lists (spans) are rebuilt from the flags; the rest is per-step scratch.
 #include <cstdint>
 #include <cstdio>
 #include <string>
@@ -42,6 +42,7 @@ void FreeSurfaceSolver<T, Relax>::save_state(Archive& a, const std::string& pref
   const std::vector<std::uint64_t> conv{conv_.filled, conv_.emptied, conv_.created, conv_.cancelled, conv_.forced};
   a.put(prefix + "/conversions", conv);
   a.put_value(prefix + "/steps", std::int64_t(steps_));
+  if (!impulse_.empty()) a.put(prefix + "/wall_impulse", impulse_.front().data(), 3 * impulse_.size());
 }
 
 template <class T, class Relax>
@@ -65,6 +66,7 @@ void FreeSurfaceSolver<T, Relax>::restore_state(const Archive& a, const std::str
   a.get(prefix + "/conversions", conv, 5);
   conv_ = {conv[0], conv[1], conv[2], conv[3], conv[4]};
   steps_ = long(a.template value<std::int64_t>(prefix + "/steps"));
+  if (!impulse_.empty()) a.get(prefix + "/wall_impulse", impulse_.front().data(), 3 * impulse_.size());
   rebuild_spans();
 }
 

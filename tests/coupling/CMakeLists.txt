@@ -4,3 +4,4 @@ debris_add_test(test_settling_tank SOURCES test_settling_tank.cpp LIBS debris_co
 debris_add_test(test_simulate_app SOURCES test_simulate_app.cpp LIBS debris_coupling debris_io)
 target_compile_definitions(test_simulate_app PRIVATE SIMULATE_EXE="$<TARGET_FILE:simulate>")
 add_dependencies(test_simulate_app simulate)
+debris_add_test(test_wall_impulse SOURCES test_wall_impulse.cpp LIBS debris_coupling)

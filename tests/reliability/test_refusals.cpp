@@ -28,10 +28,12 @@ std::string dem_scene() {
   return t;
 }
 
-// The miniature coupled scene (valid alone).
+// The miniature coupled scene (valid alone), its level gauge a velocity gauge (a level needs the
+// free surface, which some refusals below switch off: the refusal tested must be the first one).
 std::string coupled_scene() {
   std::string t = slurp(fs::path(DEBRIS_SOURCE_DIR) / "data/scenes/slope_impact_mini.toml");
   replace(t, "data/materials/table1.toml", std::string(DEBRIS_SOURCE_DIR) + "/data/materials/table1.toml");
+  replace(t, "kind = \"level\"\nposition = [0.4, 0.06, 0.0]", "kind = \"velocity\"\nposition = [0.4, 0.06, 0.05]");
   return t;
 }
 
