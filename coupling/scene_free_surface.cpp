@@ -103,22 +103,33 @@ DamBreakScene parse_dam_break_scene(const SceneReader& reader, const std::string
     if (!std::filesystem::exists(d.height_csv)) t.fail("height", "file not found: " + d.height_csv);
     t.finish();
   }
-  // [[probe]] level gauges (the dam break samples only these): name and position [m]; y and z unused
+  // [[probe]] gauges: name, kind level | pressure | velocity, position [m] (x from the back wall,
+  // y unused: the mean over the span, z up from the bed; level: z unused)
+  std::vector<std::string> names;
   for (const Table& t : root.array_of_tables("probe")) {
     const std::string name = t.string("name");
     const std::string which = " (probe \"" + name + "\")";
     const bool ok = !name.empty() && std::all_of(name.begin(), name.end(), [](char c) { return std::isalnum((unsigned char)c) || c == '_'; });
     if (!ok) t.fail("name", "value \"" + name + "\": accepted: letters, digits and _");
-    for (const auto& n : d.gauge_names)
+    for (const auto& n : names)
       if (n == name) t.fail("name", "value \"" + name + "\" is used by another probe");
-    t.choice("kind", {"level"});
+    const std::string kind = t.choice("kind", {"level", "pressure", "velocity"});
     const auto p = t.vec3("position", {}, "m");
     if (!(p[0] >= 0.0 && p[0] < d.setup.length))
       t.fail("position", "x = " + std::to_string(p[0]) + " m" + which + " lies outside the tank; accepted: [0, " +
                              std::to_string(d.setup.length) + ")");
+    if (kind != "level" && !(p[2] >= 0.0 && p[2] < d.setup.height))
+      t.fail("position", "z = " + std::to_string(p[2]) + " m" + which + " lies outside the tank; accepted: [0, " +
+                             std::to_string(d.setup.height) + ")");
     t.finish();
-    d.gauge_names.push_back(name);
-    d.setup.gauge_x.push_back(p[0]);
+    names.push_back(name);
+    using K = lbm::fs::DamBreakGauge::Kind;
+    d.setup.gauges.push_back({kind == "level" ? K::level : kind == "pressure" ? K::pressure : K::velocity, p[0], p[2]});
+    const std::string c = "probe_" + name;
+    if (kind == "level") d.gauge_columns.push_back(c + "_level"), d.gauge_units.push_back("m");
+    else if (kind == "pressure") d.gauge_columns.push_back(c + "_p"), d.gauge_units.push_back("Pa");
+    else
+      for (const char* ax : {"x", "y", "z"}) d.gauge_columns.push_back(c + "_u" + ax), d.gauge_units.push_back("m/s");
   }
   root.finish();
   return d;

@@ -28,7 +28,8 @@ struct DamBreakScene {
   std::string file, name, description;
   lbm::fs::DamBreakSetup setup;
   std::string front_csv, front_dataset, height_csv, height_dataset;  // paths resolved against `base`
-  std::vector<std::string> gauge_names;  // [[probe]] kind "level", one per setup.gauge_x
+  // [[probe]] gauges (setup.gauges): the series columns of their values, in order, and units
+  std::vector<std::string> gauge_columns, gauge_units;
   double gate_delay_T = 0.175, compare_T_max = 3.0;
 };
 

@@ -75,13 +75,13 @@ int main(int argc, char** argv) {
                                  {"liquid_touching_gas", "1", "invariant: must be 0"},
                                  {"max_speed", "m/s", "over liquid+interface cells"},
                                  {"clamped_cells", "1", "liquid+interface cells whose tau was clamped to [rheology.tau_min, tau_max]"}};
-    for (const auto& g : sc.gauge_names) series_cols.push_back({"probe_" + g + "_level", "m", "[[probe]] liquid column height (sum of fill)"});
+    for (std::size_t k = 0; k < sc.gauge_columns.size(); ++k)  // [[probe]] gauges, the mean over the span
+      series_cols.push_back({sc.gauge_columns[k], sc.gauge_units[k], "[[probe]] gauge (level: sum of fill; p: gauge pressure; u: velocity)"});
     io::TimeSeriesWriter series((fsys::path(out) / "series.h5").string(), series_cols,
                                 {{"scene", sc.file}, {"case", "Martin & Moyce 1952, n^2 = " + std::to_string(sc.setup.n2)}});
-    std::vector<std::string> gauge_cols, gauge_units(sc.gauge_names.size(), "m");
-    for (const auto& g : sc.gauge_names) gauge_cols.push_back("probe_" + g + "_level");
-    io::CsvColumns probes_csv;  // [[probe]] level gauges
-    if (!gauge_cols.empty()) probes_csv = io::CsvColumns((fsys::path(out) / "probes.csv").string(), gauge_cols, gauge_units);
+    io::CsvColumns probes_csv;  // [[probe]] gauges
+    if (!sc.gauge_columns.empty())
+      probes_csv = io::CsvColumns((fsys::path(out) / "probes.csv").string(), sc.gauge_columns, sc.gauge_units);
     std::ofstream front((fsys::path(out) / "front.csv").string()), height((fsys::path(out) / "height.csv").string());
     front << "T,Z\n";
     height << "tau,H\n";
@@ -91,13 +91,13 @@ int main(int argc, char** argv) {
         [&](const lbm::fs::DamBreakSample& m) {
           std::vector<double> row = {m.t, m.T, m.Z, m.tau, m.H, m.mass_drift, double(m.liquid), double(m.interface),
                                      double(m.liquid_touching_gas), m.max_speed, double(m.clamped)};
-          row.insert(row.end(), m.gauge_level.begin(), m.gauge_level.end());
+          row.insert(row.end(), m.gauge_values.begin(), m.gauge_values.end());
           series.append(row);
           front << m.T << "," << m.Z << "\n";
           height << m.tau << "," << m.H << "\n";
           front.flush();
           height.flush();
-          if (!gauge_cols.empty()) probes_csv.row(m.t, m.gauge_level);
+          if (!sc.gauge_columns.empty()) probes_csv.row(m.t, m.gauge_values);
           if (m.step % 500 == 0)
             std::printf("  step %6ld  T %.3f  Z %.3f  H %.3f  mass drift %.2e  max speed %.2f m/s\n", m.step, m.T, m.Z, m.H,
                         m.mass_drift, m.max_speed);

@@ -54,12 +54,27 @@ DamBreakSample measure(const Solver& sv, const DamBreakSetup& s, const UnitConve
   }
   front /= g.ny;
   h /= g.ny;
-  for (double xg : s.gauge_x) {  // level gauges: liquid column height at x (sum of fill, mean over the span)
-    const int x = std::clamp(int(std::floor(uc.length_to_lattice(xg))) + 1, 1, g.nx);
-    double col = 0.0;
-    for (int y = 1; y <= g.ny; ++y)
-      for (int z = 1; z <= g.nz; ++z) col += std::clamp(sv.fill(g.index(x, y, z)), 0.0, 1.0);
-    r.gauge_level.push_back(uc.length_to_si(col / g.ny));
+  for (const DamBreakGauge& q : s.gauges) {  // the gauges, each the mean over the span
+    const int x = std::clamp(int(std::floor(uc.length_to_lattice(q.x))) + 1, 1, g.nx);
+    const int z = std::clamp(int(std::floor(uc.length_to_lattice(q.z))) + 1, 1, g.nz);
+    if (q.kind == DamBreakGauge::Kind::level) {  // liquid column height at x (sum of fill)
+      double col = 0.0;
+      for (int y = 1; y <= g.ny; ++y)
+        for (int zz = 1; zz <= g.nz; ++zz) col += std::clamp(sv.fill(g.index(x, y, zz)), 0.0, 1.0);
+      r.gauge_values.push_back(uc.length_to_si(col / g.ny));
+      continue;
+    }
+    double p = 0.0, u[3] = {0.0, 0.0, 0.0};
+    for (int y = 1; y <= g.ny; ++y) {
+      const std::size_t c = g.index(x, y, z);
+      if (!(sv.flag(c) & (kLiquid | kInterface))) continue;  // gas: the atmosphere, at rest
+      p += uc.pressure_to_si((sv.density(c) - 1.0) / 3.0);
+      const auto v = sv.velocity(c);
+      for (int d = 0; d < 3; ++d) u[d] += uc.velocity_to_si(v[std::size_t(d)]);
+    }
+    if (q.kind == DamBreakGauge::Kind::pressure) r.gauge_values.push_back(p / g.ny);
+    else
+      for (double v : u) r.gauge_values.push_back(v / g.ny);
   }
   r.Z = uc.length_to_si(front) / s.a;
   r.H = uc.length_to_si(h) / (s.n2 * s.a);

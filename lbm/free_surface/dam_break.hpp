@@ -25,6 +25,16 @@
 
 namespace lbm::fs {
 
+// A gauge of the tank (scene [[probe]]): at (x, z) [m from the back wall, up from the bed], the
+// mean over the span. level: liquid column height at x (sum of fill; z unused), 1 value;
+// pressure: gauge pressure of the cell, rho_ref c_s^2 (rho - 1) (the atmosphere 0, gas cells 0),
+// 1 value; velocity: u_x, u_y, u_z of the cell (gas cells 0), 3 values.
+struct DamBreakGauge {
+  enum class Kind { level, pressure, velocity } kind = Kind::level;
+  double x = 0, z = 0;
+  int values() const { return kind == Kind::velocity ? 3 : 1; }
+};
+
 struct DamBreakSetup {
   // Geometry (SI)
   double a = 0.05715;            // column width [m] (2.25 in)
@@ -41,7 +51,7 @@ struct DamBreakSetup {
   double max_velocity = 2.0;     // m/s, expected maximum (sets dt with lattice_velocity)
   double lattice_velocity = 0.1; // target u_lb at max_velocity
   double end_T = 3.0;            // end time in T = n t sqrt(g/a)
-  std::vector<double> gauge_x;   // level gauges [m from the back wall] (scene [[probe]] kind "level")
+  std::vector<DamBreakGauge> gauges;  // scene [[probe]] entries, sampled with every sample
   double sample_dT = 0.02;       // sampling interval in T
   // Model
   CollisionModel model = CollisionModel::trt;
@@ -68,7 +78,7 @@ struct DamBreakSample {
   bool finite = true;
   double max_speed = 0;                          // m/s over liquid+interface cells
   std::size_t clamped = 0;                       // liquid+interface cells whose tau was clamped (LES)
-  std::vector<double> gauge_level;               // m, liquid column height at each DamBreakSetup::gauge_x
+  std::vector<double> gauge_values;              // DamBreakSetup::gauges in order (m; Pa; m/s x 3)
 };
 
 // What a frame writer needs, in plain numbers (world coordinates: voxel (i,j,k) has its centre at

@@ -13,6 +13,8 @@
 // i.e. Z_sim(T_exp - 0.175) is compared with Z_exp(T_exp). The unshifted errors are printed too.
 #include <gtest/gtest.h>
 
+#include <cstdlib>
+
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -222,25 +224,66 @@ TEST(DamBreak, FreeSlipBedRemovesMostOfTheCoarseLag) {
 TEST(DamBreak, LevelGaugeWetsWhenTheFrontPassesIt) {
   DamBreakSetup s = case_at(16);
   s.end_T = 2.0;
-  s.gauge_x = {0.5 * s.a, 2.0 * s.a};
+  s.gauges = {{DamBreakGauge::Kind::level, 0.5 * s.a, 0.0}, {DamBreakGauge::Kind::level, 2.0 * s.a, 0.0}};
   const auto r = run_dam_break(s);
   ASSERT_FALSE(r.samples.empty());
-  ASSERT_EQ(r.samples[0].gauge_level.size(), 2u);
+  ASSERT_EQ(r.samples[0].gauge_values.size(), 2u);
   const double dx = s.a / s.cells_per_a;
-  EXPECT_NEAR(r.samples[0].gauge_level[0], s.n2 * s.a, 1e-9 * s.a);  // the column at rest
-  EXPECT_EQ(r.samples[0].gauge_level[1], 0.0);
+  EXPECT_NEAR(r.samples[0].gauge_values[0], s.n2 * s.a, 1e-9 * s.a);  // the column at rest
+  EXPECT_EQ(r.samples[0].gauge_values[1], 0.0);
   long wet = -1, front = -1;
   for (std::size_t k = 0; k < r.samples.size(); ++k) {
-    if (wet < 0 && r.samples[k].gauge_level[1] > 0.25 * dx) wet = long(k);
+    if (wet < 0 && r.samples[k].gauge_values[1] > 0.25 * dx) wet = long(k);
     if (front < 0 && r.samples[k].Z >= 2.0) front = long(k);
   }
   ASSERT_GE(wet, 0);
   ASSERT_GE(front, 0);
   std::printf("[gauge] x = 2a wets at T = %.3f, the front reaches Z = 2 at T = %.3f; level at the end %.4f m\n",
-              r.samples[std::size_t(wet)].T, r.samples[std::size_t(front)].T, r.samples.back().gauge_level[1]);
+              r.samples[std::size_t(wet)].T, r.samples[std::size_t(front)].T, r.samples.back().gauge_values[1]);
   const std::size_t f = std::size_t(front);
   const double speed = (r.samples[f + 1].Z - r.samples[f - 1].Z) / (r.samples[f + 1].T - r.samples[f - 1].T);  // dZ/dT
   EXPECT_LE(wet, front);
   EXPECT_LE(r.samples[f].T - r.samples[std::size_t(wet)].T, 2.0 * dx / s.a / speed) << "front speed dZ/dT " << speed;
-  EXPECT_GT(r.samples.back().gauge_level[1], r.samples[std::size_t(wet)].gauge_level[1]);
+  EXPECT_GT(r.samples.back().gauge_values[1], r.samples[std::size_t(wet)].gauge_values[1]);
+}
+
+// Pressure and velocity gauges ([[probe]] kinds "pressure", "velocity"): inside the column at the
+// release the pressure is hydrostatic, rho g (n^2 a - z_c) at the cell centre z_c (the column starts
+// at rest, hydrostatic); on the bed under the surge at x = 2a, once wet, the pressure follows the
+// local depth as shallow water has it, rho g (h - z_c), in the mean over the samples, and the
+// velocity points down the tank. A single sample is not hydrostatic: the weakly compressible
+// lattice carries acoustic waves, here +-250 Pa about a 135 Pa load (a/dx = 16, u_lb 0.1), so the
+// means are compared, within three standard errors of the samples' scatter plus 5%.
+TEST(DamBreak, PressureAndVelocityGaugesReadHydrostaticsAndTheSurge) {
+  using K = DamBreakGauge::Kind;
+  DamBreakSetup s = case_at(16);
+  s.end_T = 3.0;
+  const double dx = s.a / s.cells_per_a, zc = 0.5 * dx, zin = (std::floor(0.5 * s.n2 * s.a / dx) + 0.5) * dx;
+  s.gauges = {{K::pressure, 0.5 * s.a, 0.5 * s.n2 * s.a}, {K::level, 2.0 * s.a, 0.0}, {K::pressure, 2.0 * s.a, zc},
+              {K::velocity, 2.0 * s.a, zc}};
+  const auto r = run_dam_break(s);
+  ASSERT_FALSE(r.samples.empty());
+  ASSERT_EQ(r.samples[0].gauge_values.size(), 6u);  // p; level; p; ux, uy, uz
+  const double rg = s.density * s.gravity;
+  EXPECT_NEAR(r.samples[0].gauge_values[0], rg * (s.n2 * s.a - zin), 1e-9 * rg * s.n2 * s.a);
+  EXPECT_EQ(r.samples[0].gauge_values[2], 0.0);  // dry: the atmosphere
+  double sum_p = 0.0, sum_h = 0.0, sum_d2 = 0.0, umin = 1e9;
+  int n = 0;
+  for (const auto& m : r.samples) {
+    const double h = m.gauge_values[1];
+    if (h < 3.0 * dx) continue;  // a sheet at least three cells deep
+    const double hydro = rg * (h - zc), d = m.gauge_values[2] - hydro;
+    sum_p += m.gauge_values[2];
+    sum_h += hydro;
+    sum_d2 += d * d;
+    umin = std::min(umin, m.gauge_values[3]);
+    ++n;
+  }
+  ASSERT_GT(n, 20);
+  const double mean_p = sum_p / n, mean_h = sum_h / n;
+  const double sd = std::sqrt(std::max(0.0, sum_d2 / n - (mean_p - mean_h) * (mean_p - mean_h)));
+  std::printf("[gauges] %d samples with the sheet at x = 2a over 3 cells: mean p %.1f Pa, mean rho g (h - z) %.1f Pa, "
+              "scatter %.1f Pa; smallest u_x %.3f m/s\n", n, mean_p, mean_h, sd, umin);
+  EXPECT_GT(umin, 0.0);
+  EXPECT_LT(std::fabs(mean_p - mean_h), 3.0 * sd / std::sqrt(double(n)) + 0.05 * mean_h);
 }
