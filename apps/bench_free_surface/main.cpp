@@ -225,10 +225,12 @@ int main(int argc, char** argv) {
   // alternating chunks (the LES plain core, ~7x slower, on a tenth of the steps).
   auto sb = make_dam_break(base), st = make_dam_break(tall);
   auto sc = make_dam_break<FsConstant>(base);
-  for (int k = 0; k < warm; ++k) { sb->step(); st->step(); sc->step(); }
+  auto si = make_dam_break(base);  // the same with every wall's impulse summed each step (Record::wall_impulses)
+  si->track_wall_impulse({0, 1, 2, 3});
+  for (int k = 0; k < warm; ++k) { sb->step(); st->step(); sc->step(); si->step(); }
   auto pc = make_plain(base, false, {0.0, 0.0, -base.g}, {false, true, false});
   auto pl = make_plain(base, true, {0.0, 0.0, -base.g}, {false, true, false});
-  std::vector<double> r_base, r_tall, r_const, r_plain, r_les;
+  std::vector<double> r_base, r_tall, r_const, r_plain, r_les, r_imp;
   double ab = 0, at = 0, ac = 0, dummy = 0;
   for (int rep = 0; rep < 2 * repeats + 1; ++rep) {
     r_base.push_back(time_steps(*sb, steps, ab));
@@ -236,12 +238,17 @@ int main(int argc, char** argv) {
     r_const.push_back(time_steps(*sc, steps, ac));
     r_plain.push_back(time_steps(*pc, steps, dummy));
     r_les.push_back(time_steps(*pl, std::max(1, steps / 10), dummy));
+    r_imp.push_back(time_steps(*si, steps, dummy));
   }
   const double tb = median(r_base), tt = median(r_tall), tc = median(r_const), tp = median(r_plain), tl = median(r_les);
   const double cells = double(base.nx) * base.ny * base.nz;
   std::printf("free surface (dam break):  %.3f ms/step, %.0f liquid+interface cells: %.1f MLUPS over active cells, %.1f MLUPS over all cells\n",
               tb * 1e3, ab, ab / tb / 1e6, cells / tb / 1e6);
   std::printf("plain fluid core, same box (all cells fluid), constant tau: %.3f ms/step: %.1f MLUPS\n", tp * 1e3, cells / tp / 1e6);
+  std::vector<double> r_ratio;
+  for (std::size_t k = 0; k < r_imp.size(); ++k) r_ratio.push_back(r_imp[k] / r_base[k]);
+  std::printf("free surface with every wall's impulse summed each step: %.3f ms/step, median chunk ratio %.3f to the dam break\n",
+              median(r_imp) * 1e3, median(r_ratio));
   std::printf("plain fluid core, same box, same Smagorinsky LES:     %.3f ms/step: %.1f MLUPS\n", tl * 1e3, cells / tl / 1e6);
   std::printf("free surface per active cell vs plain core per cell: %.2f x the cost (constant tau), %.2f x (same LES)\n",
               median_ratio(r_base, ab, r_plain, cells), median_ratio(r_base, ab, r_les, cells));
