@@ -28,6 +28,11 @@ TEST(DamBreakScene, ShippedSceneLoads) {
   EXPECT_TRUE(d.setup.surface_at_fill);
   EXPECT_TRUE(d.setup.free_slip_bed);  // the best measured (docs/free_surface_front_diagnosis.md)
   EXPECT_DOUBLE_EQ(d.gate_delay_T, 0.175);
+  // its gauges: two levels, a bed pressure and a velocity (3 columns)
+  ASSERT_EQ(d.setup.gauges.size(), 4u);
+  EXPECT_EQ(d.gauge_columns, (std::vector<std::string>{"probe_x2a_level", "probe_x4a_level", "probe_bed_x2a_p", "probe_u_x2a_ux",
+                                                       "probe_u_x2a_uy", "probe_u_x2a_uz"}));
+  EXPECT_EQ(d.gauge_units, (std::vector<std::string>{"m", "m", "Pa", "m/s", "m/s", "m/s"}));
 }
 
 TEST(DamBreakScene, MinimalSceneTakesDefaults) {
@@ -48,4 +53,13 @@ TEST(DamBreakScene, BadInputsNameTheKey) {
   EXPECT_NE(error_of(kMinimal + "[rheology]\ntau_max = 0.4\n").find("rheology.tau_max"), std::string::npos);
   EXPECT_NE(error_of(kMinimal + "[rheology]\ntau_min = 0.9\ntau_max = 0.8\n").find("rheology.tau_max"), std::string::npos);
   EXPECT_NE(error_of(kMinimal + "[rheology]\nyield_stress = 1.0\n").find("yield_stress"), std::string::npos);
+  // [[probe]] gauges: an unknown kind, a point above the tank, a duplicate name
+  EXPECT_NE(error_of(kMinimal + "[[probe]]\nname = \"a\"\nkind = \"fines\"\nposition = [0.1, 0.0, 0.01]\n").find("probe[0].kind"),
+            std::string::npos);
+  EXPECT_NE(error_of(kMinimal + "[[probe]]\nname = \"a\"\nkind = \"pressure\"\nposition = [0.1, 0.0, 5.0]\n").find("probe[0].position"),
+            std::string::npos);
+  EXPECT_NE(error_of(kMinimal + "[[probe]]\nname = \"a\"\nkind = \"level\"\nposition = [0.1, 0.0, 0.0]\n"
+                                "[[probe]]\nname = \"a\"\nkind = \"velocity\"\nposition = [0.1, 0.0, 0.01]\n")
+                .find("used by another probe"),
+            std::string::npos);
 }
