@@ -15,7 +15,6 @@
 #include <sstream>
 
 #include "apps/frame_export/frame_export.hpp"
-#include "io/csv_columns.hpp"
 #include "apps/frame_export/probe_log.hpp"
 #include "coupling/progress.hpp"
 #include "coupling/simulation.hpp"

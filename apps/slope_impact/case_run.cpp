@@ -8,7 +8,6 @@
 #include <filesystem>
 
 #include "apps/frame_export/frame_export.hpp"
-#include "io/csv_columns.hpp"
 #include "coupling/progress.hpp"
 #include "coupling/checkpoint.hpp"
 #include "apps/frame_export/probe_log.hpp"
