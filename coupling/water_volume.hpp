@@ -22,20 +22,28 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "lbm/ordered_sum.hpp"
 #include "lbm/psm/solid_coverage.hpp"
 
 namespace coupling {
 
 // W of the free-surface solver `fs` under the coverage `cov` (lattice mass). The sums run in a
-// fixed order, so W does not depend on the thread count.
+// fixed association (lbm/ordered_sum.hpp), so W does not depend on the thread count; threaded on
+// the free surface's own threshold (taken after every fluid step when the particles displace water).
 template <class FreeSurface, class S>
 double water_volume(const FreeSurface& fs, const lbm::psm::SolidCoverageOf<S>& cov) {
-  double solid = 0.0;
-  for (const auto& sp : cov.covered)
-    for (std::uint32_t k = 0; k < sp.length; ++k) {
-      const std::size_t cell = sp.start + k;
-      if (fs.holds_fluid(cell)) solid += fs.mass(cell) * double(cov.E[sp.slot + k]);
-    }
+  const double solid = lbm::ordered_sum(
+      cov.covered.size(),
+      [&](std::size_t s) {
+        const auto& sp = cov.covered[s];
+        double r = 0.0;
+        for (std::uint32_t k = 0; k < sp.length; ++k) {
+          const std::size_t cell = sp.start + k;
+          if (fs.holds_fluid(cell)) r += fs.mass(cell) * double(cov.E[sp.slot + k]);
+        }
+        return r;
+      },
+      fs.active_cells() > fs.params().parallel.free_surface_cells);
   return fs.total_mass() - solid;
 }
 

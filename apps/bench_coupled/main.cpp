@@ -95,6 +95,14 @@ void warm(coupling::Simulation& sim, double t_end, const std::string& key) {
   }
 }
 
+// The walls whose impulse the fluid sums every step, as slope_impact chooses them: the barrier alone
+// when the scene has one (apps/slope_impact/case_run.cpp), else every wall (simulate). Set after the
+// warm-up, so that the kept checkpoints stay those of every wall.
+void track_as_slope_impact(coupling::Simulation& sim) {
+  const auto& names = sim.wall_names();
+  if (std::find(names.begin(), names.end(), "barrier") != names.end()) sim.track_wall_impulse({"barrier"});
+}
+
 // The active cells by the path the free-surface kernel gives them (lbm/free_surface/
 // free_surface_solver.hpp, kernel): liquid or interface (fill < 1), covered by particles (E > 0)
 // or not, and the interface cells in runs along x shorter than the kernel's register run (4 cells),
@@ -149,6 +157,7 @@ void bench_scene(const std::string& path, int case_id, double grain_scale, doubl
     std::printf("  coupled: %s; dx = %g m, dt = %g s, DEM dt %g s\n", sim.packing_report().c_str(), sim.units().dx(), sim.units().dt(),
                 sim.dem_dt());
     warm(sim, warm_s, key);
+    track_as_slope_impact(sim);
     for (int t : {max_threads, 1, max_threads}) coupled.push_back(time_round(sim, t, steps));
     print_census(sim);  // (after a step: the coverage is that of the last step)
   }
@@ -161,6 +170,7 @@ void bench_scene(const std::string& path, int case_id, double grain_scale, doubl
   {
     coupling::Simulation sim(w);
     warm(sim, warm_s, key + "_alone");
+    track_as_slope_impact(sim);
     for (int t : {max_threads, 1, max_threads}) alone.push_back(time_round(sim, t, steps));
     print_census(sim);
   }

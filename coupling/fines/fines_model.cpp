@@ -121,6 +121,7 @@ double FinesModel::fraction(std::size_t cell) const { return v_.empty() ? 0.0 : 
 FinesStats FinesModel::stats() const {
   FinesStats st;
   if (p_.mode == Mode::off) return st;
+  st.dense_transports = dense_transports_;
   double sum = 0.0, vsum = 0.0;
   for (const auto& sp : spans_)
     for (std::uint32_t k = 0; k < sp.length; ++k) {

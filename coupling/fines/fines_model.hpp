@@ -74,6 +74,9 @@ struct FinesParams {
   double yield_v_max = 1.0;    // the law's fraction is held at this value beyond it (its measured range)
   double viscosity_cap = 0.0;  // Pa s: cap of the apparent viscosity when a Newtonian base gains a yield stress
   int transport_interval = 1;  // transport: fluid steps per transport step (1: every step, exact)
+  // transport: where the holders are >= 90% of a free surface's active cells, those cells are the
+  // work list (no marks; the same bits, fines_model_impl.hpp); false keeps the marked list (tests)
+  bool dense_work_list = true;
 };
 
 // The yield stress [Pa] of a cell with fines fraction v and Eq. 3 multiplier M (FinesRheology).
@@ -92,6 +95,7 @@ struct FinesStats {
   double mean_v = 0;        // mean v over cells holding fines
   double max_v = 0;
   std::size_t cells = 0;    // cells holding fines
+  std::size_t dense_transports = 0;  // transport steps that took the fluid's active cells as the work list
 };
 
 class FinesModel {
@@ -157,6 +161,7 @@ class FinesModel {
   std::vector<std::pair<std::size_t, std::uint32_t>> covered_prev_;  // spans of the last coverage (efrac_ reset)
   lbm::OrderedCollect<std::size_t> collect_;        // transport: ordered parallel filters (scratch)
   std::vector<std::size_t> stranded_;               // transport: cells that emptied, holding fines
+  std::vector<std::size_t> strays_;                 // transport, dense list: holders without fluid
   int phase_ = 0;                                   // transport: fluid steps since the last transport
   std::vector<std::uint8_t> block_on_;
   std::size_t nbx_ = 0, nby_ = 0, nbz_ = 0;
@@ -164,6 +169,7 @@ class FinesModel {
   double pending_ = 0;                 // seed: total broken volume, m^3, all re-spread each step
   double broken_ = 0;
   std::size_t stranded_moves_ = 0;     // free surface: fines handed on by cells that emptied
+  std::size_t dense_transports_ = 0;   // transport steps on the dense work list
 };
 
 }  // namespace coupling::fines

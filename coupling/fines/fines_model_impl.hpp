@@ -171,12 +171,36 @@ void FinesModel::transport(Fluid& fluid) {
   // periodic lookups; with full links too (a liquid cell) also the link weights. A cell with no
   // periodic image among its neighbours (kDirect or kBulk) keeps no neighbour index for pass 2:
   // a link with a flux ends in the cell at its offset (a wall link carries none).
+  // Where the fines fill (nearly) all the fluid, as late in a slope run, the work list is the
+  // fluid's own active cells in memory order, with the holders that hold no fluid (cells that
+  // emptied with fines) merged in: no marks, no scan. The cells it adds to the marked list hold no
+  // fines and have none next to them, so their update is exactly zero: the same bits either way
+  // (FinesTransport.DenseWorkListGivesTheMarkedListsBits).
   const bool par = holders_.size() > p_.parallel_cells;
-  std::size_t lo = mark_.size(), hi = 0;
   const std::uint8_t* bulk = bulk_.data();
   std::uint8_t* mark = mark_.data();
-  auto set_mark = [mark](std::size_t n) { std::atomic_ref<std::uint8_t>(mark[n]).store(1, std::memory_order_relaxed); };
   const std::size_t nh = holders_.size();
+  bool dense = false;
+  if constexpr (requires { fluid.active_spans(); }) {
+    dense = p_.dense_work_list && nh * 10 >= fluid.active_cells() * 9;
+    if (dense) {
+      strays_.clear();
+      for (const std::size_t cell : holders_)
+        if (!hooks::holds_fluid(fluid, cell)) strays_.push_back(cell);
+      std::sort(strays_.begin(), strays_.end());
+      touched_.clear();
+      std::size_t q = 0;
+      for (const auto& sp : fluid.active_spans()) {
+        while (q < strays_.size() && strays_[q] < sp.start) touched_.push_back(strays_[q++]);
+        for (std::uint32_t k = 0; k < sp.length; ++k) touched_.push_back(sp.start + k);
+      }
+      while (q < strays_.size()) touched_.push_back(strays_[q++]);
+      ++dense_transports_;
+    }
+  }
+  if (!dense) {
+  std::size_t lo = mark_.size(), hi = 0;
+  auto set_mark = [mark](std::size_t n) { std::atomic_ref<std::uint8_t>(mark[n]).store(1, std::memory_order_relaxed); };
 #pragma omp parallel for schedule(static) reduction(min : lo) reduction(max : hi) if (par)
   for (std::size_t h = 0; h < nh; ++h) {
     const std::size_t cell = holders_[h];
@@ -201,6 +225,7 @@ void FinesModel::transport(Fluid& fluid) {
   const std::size_t span = hi >= lo ? hi - lo + 1 : 0;
   collect_.run(span, [mark, lo](std::size_t k) { return mark[lo + k] != 0; }, [lo](std::size_t k) { return lo + k; },
                touched_, span > 8 * p_.parallel_cells);
+  }
   const std::size_t nt = touched_.size();
   constexpr int L = Q - 1;  // links per cell
   if (link_nb_.size() < nt * L) {
@@ -290,7 +315,8 @@ void FinesModel::transport(Fluid& fluid) {
       for (int q = 0; q < m; ++q) {
         const std::size_t nb = std::size_t(nbs[q]);
         vf_[nb] += share;
-        if (!mark_[nb]) { mark_[nb] = 1; touched_.push_back(nb); }  // a new holder beyond the work list
+        // a new holder beyond the work list (the dense list holds every fluid cell already)
+        if (!dense && !mark_[nb]) { mark_[nb] = 1; touched_.push_back(nb); }
       }
       vf_[cell] = 0.0;
       push(fluid, cell, 0.0);

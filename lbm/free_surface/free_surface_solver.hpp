@@ -88,6 +88,7 @@
 #include "lbm/geometry.hpp"
 #include "lbm/parallel_thresholds.hpp"
 #include "lbm/populations.hpp"
+#include "lbm/ordered_sum.hpp"
 #include "lbm/psm/psm_kernel.hpp"
 #include "lbm/relaxation.hpp"
 #include "lbm/stream_collide_simd.hpp"
@@ -179,6 +180,8 @@ class FreeSurfaceSolver {
   // over the interface cells (step 5): the water that particles displace (coupling/water_volume.hpp).
   void add_mass_in_flight(double dm) { pool_ += dm; }
   std::size_t active_cells() const { return active_cells_; }  // liquid + interface
+  // The liquid and interface cells as spans along x, in memory order (the work lists of the step).
+  const std::vector<Span>& active_spans() const { return spans_; }
   std::size_t visited_rows() const { return spans_rows_; }
   const ConversionCounts& last_conversions() const { return conv_; }
   FreeSurfaceInvariants invariants() const;
@@ -1063,10 +1066,15 @@ void FreeSurfaceSolver<T, Relax>::rebuild_spans() {
 
 template <class T, class Relax>
 double FreeSurfaceSolver<T, Relax>::total_mass() const {
-  double m = 0.0;
-  // Fixed order: the sum does not depend on the thread count.
-  for (const auto& sp : spans_)
-    for (std::uint32_t k = 0; k < sp.length; ++k) m += mass(sp.start + k);
+  // Fixed association (lbm/ordered_sum.hpp): the sum does not depend on the thread count.
+  const double m = ordered_sum(
+      spans_.size(),
+      [this](std::size_t s) {
+        double r = 0.0;
+        for (std::uint32_t k = 0; k < spans_[s].length; ++k) r += mass(spans_[s].start + k);
+        return r;
+      },
+      active_cells_ > p_.parallel.free_surface_cells);
   return m + pool_;
 }
 

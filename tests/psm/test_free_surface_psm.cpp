@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <memory>
 #include <vector>
 
 #include "lbm/free_surface/free_surface_solver.hpp"
@@ -139,6 +140,70 @@ TEST(FreeSurfacePsm, FinesGoWhereTheLiquidGoes) {
   EXPECT_EQ(in_gas, 0u);
   EXPECT_GT(xf - x0, 2.0);   // the fines moved downstream with the collapsing column
   EXPECT_GT(xl - xl0, 2.0);
+}
+
+// Where the fines fill the liquid, the transport's work list is the free surface's active cells
+// (no marks; fines_model_impl.hpp). The cells it adds to the marked list hold no fines and have none
+// next to them, so both lists give the same fines, cell for cell and bit for bit, while the column
+// collapses (cells fill and empty with fines in them). The fines act back on the flow through the
+// per-cell density and viscosity, so the two runs stay identical only if every update is.
+TEST(FreeSurfacePsm, FinesDenseWorkListGivesTheMarkedListsBits) {
+  const int nx = 40, ny = 6, nz = 20;
+  const lbm::UnitConverter units(1e-2, 1e-3, 1000.0);
+  lbm::FreeSurfaceParams p;
+  p.tau = 0.8;
+  p.gravity = {0.0, 0.0, -units.acceleration_to_lattice(9.81)};
+  struct Run {
+    std::unique_ptr<FsSolver> fs;
+    std::vector<double> mult, dens;
+    std::unique_ptr<coupling::fines::FinesModel> fm;
+  };
+  lbm::psm::SolidCoverage cov;  // no particles: E = 0 everywhere
+  auto make = [&](bool dense) {
+    Run r;
+    r.fs = std::make_unique<FsSolver>(box(nx, ny, nz, {false, true, false}), p);
+    r.fs->initialize([&](int x, int, int z, double& fill, double& rho, std::array<double, 3>& u) {
+      fill = (x <= 10 && z <= 14) ? 1.0 : 0.0;
+      rho = 1.0;
+      u = {0, 0, 0};
+    });
+    r.mult.assign(r.fs->grid().cells(), 1.0);
+    r.dens.assign(r.fs->grid().cells(), 1.0);
+    r.fs->attach_fluid_fields(r.mult.data(), r.dens.data());
+    coupling::fines::FinesParams fp;
+    fp.mode = coupling::fines::Mode::transport;
+    fp.dense_work_list = dense;
+    r.fm = std::make_unique<coupling::fines::FinesModel>(r.fs->geometry(), r.fs->fluid_spans(), units, fp);
+    for (int x = 1; x <= 10; ++x)  // a little fines in every cell of the column
+      for (int y = 1; y <= ny; ++y)
+        for (int z = 1; z <= 14; ++z) r.fm->add_broken(2e-8 * (1 + (x + 3 * y + 7 * z) % 5), {(x - 0.5) * 0.01, (y - 0.5) * 0.01, (z - 0.5) * 0.01});
+    return r;
+  };
+  Run a = make(true), b = make(false);
+  std::size_t differ = 0, steps_differ = 0;
+  double max_diff = 0.0;
+  for (int s = 0; s < 400; ++s) {
+    a.fs->step();
+    b.fs->step();
+    a.fm->update(cov, *a.fs);
+    b.fm->update(cov, *b.fs);
+    std::size_t d = 0;
+    for (std::size_t c = 0; c < a.fs->grid().cells(); ++c)
+      if (a.fm->fines_in_cell(c) != b.fm->fines_in_cell(c)) {
+        ++d;
+        max_diff = std::max(max_diff, std::fabs(a.fm->fines_in_cell(c) - b.fm->fines_in_cell(c)));
+      }
+    differ += d;
+    steps_differ += d > 0;
+  }
+  const auto st = a.fm->stats();
+  std::printf("[fs-fines] dense against marked work list, 400 steps: %zu dense transports, %zu cells of %zu steps differ "
+              "(max %.3e), %zu cells holding fines, %zu active\n",
+              st.dense_transports, differ, steps_differ, max_diff, st.cells, a.fs->active_cells());
+  EXPECT_GT(st.dense_transports, 300u);  // the dense list was taken (most steps)
+  EXPECT_EQ(b.fm->stats().dense_transports, 0u);
+  EXPECT_EQ(differ, 0u);
+  EXPECT_EQ(a.fs->total_mass(), b.fs->total_mass());
 }
 
 // Hard case: a hundred spheres one cell across (the coarse slope-impact resolution) fall through
