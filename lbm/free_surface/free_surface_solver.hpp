@@ -316,6 +316,7 @@ class FreeSurfaceSolver {
   std::vector<ImpulseCell> impulse_cells_;
   std::vector<ImpulseLink> impulse_links_;
   std::vector<std::array<double, 3>> impulse_;
+  std::vector<std::array<double, 3>> impulse_part_;  // per block of impulse_cells_ and wall: one step's sums
   void accumulate_wall_impulse();
   // The wall receiving component d of link i of the cell at x (Geometry::kPadding: none), and the
   // gauge momentum the link carries to it in one step (wall_forces and the impulse share them).
@@ -1178,15 +1179,29 @@ void FreeSurfaceSolver<T, Relax>::track_wall_impulse(const std::vector<int>& wal
 template <class T, class Relax>
 void FreeSurfaceSolver<T, Relax>::accumulate_wall_impulse() {
   using namespace d3q19;
-  for (const auto& ic : impulse_cells_) {
-    if (!(flags_[ic.cell] & (fs::kLiquid | fs::kInterface))) continue;
-    for (std::uint32_t k = ic.first; k < ic.first + ic.count; ++k) {
-      const ImpulseLink& l = impulse_links_[k];
-      const double mom = link_momentum(ic.cell, l.i);
-      for (int d = 0; d < 3; ++d)
-        if (l.receiver[std::size_t(d)] != Geometry::kPadding) impulse_[l.receiver[std::size_t(d)]][std::size_t(d)] += mom * c[l.i][d];
+  // This step's momentum per wall in kOrderedSumBlocks blocks of the cell list (lbm/ordered_sum.hpp:
+  // the same bits on any thread count), added to the running sums in block order. Threaded with
+  // the step's other loops: `simulate` tracks every wall (the main job's 8 walls: 0.4-0.5 ms a step
+  // serial, docs/performance.md, session 20).
+  const std::size_t nw = impulse_.size(), nc = impulse_cells_.size();
+  impulse_part_.assign(std::size_t(kOrderedSumBlocks) * nw, {0.0, 0.0, 0.0});  // (capacity kept: no allocation)
+#pragma omp parallel for schedule(static) if (active_cells_ > p_.parallel.free_surface_cells && nc > 4096)
+  for (int b = 0; b < kOrderedSumBlocks; ++b) {
+    std::array<double, 3>* part = impulse_part_.data() + std::size_t(b) * nw;
+    for (std::size_t q = nc * std::size_t(b) / kOrderedSumBlocks; q < nc * std::size_t(b + 1) / kOrderedSumBlocks; ++q) {
+      const ImpulseCell& ic = impulse_cells_[q];
+      if (!(flags_[ic.cell] & (fs::kLiquid | fs::kInterface))) continue;
+      for (std::uint32_t k = ic.first; k < ic.first + ic.count; ++k) {
+        const ImpulseLink& l = impulse_links_[k];
+        const double mom = link_momentum(ic.cell, l.i);
+        for (int d = 0; d < 3; ++d)
+          if (l.receiver[std::size_t(d)] != Geometry::kPadding) part[l.receiver[std::size_t(d)]][std::size_t(d)] += mom * c[l.i][d];
+      }
     }
   }
+  for (int b = 0; b < kOrderedSumBlocks; ++b)
+    for (std::size_t w = 0; w < nw; ++w)
+      for (int d = 0; d < 3; ++d) impulse_[w][std::size_t(d)] += impulse_part_[std::size_t(b) * nw + w][std::size_t(d)];
 }
 
 }  // namespace lbm
