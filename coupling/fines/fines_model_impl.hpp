@@ -175,7 +175,7 @@ void FinesModel::transport(Fluid& fluid) {
   // fluid's own active cells in memory order, with the holders that hold no fluid (cells that
   // emptied with fines) merged in: no marks, no scan. The cells it adds to the marked list hold no
   // fines and have none next to them, so their update is exactly zero: the same bits either way
-  // (FinesTransport.DenseWorkListGivesTheMarkedListsBits).
+  // (tests/psm/test_free_surface_psm.cpp, FinesDenseWorkListGivesTheMarkedListsBits).
   const bool par = holders_.size() > p_.parallel_cells;
   const std::uint8_t* bulk = bulk_.data();
   std::uint8_t* mark = mark_.data();
@@ -199,32 +199,32 @@ void FinesModel::transport(Fluid& fluid) {
     }
   }
   if (!dense) {
-  std::size_t lo = mark_.size(), hi = 0;
-  auto set_mark = [mark](std::size_t n) { std::atomic_ref<std::uint8_t>(mark[n]).store(1, std::memory_order_relaxed); };
+    std::size_t lo = mark_.size(), hi = 0;
+    auto set_mark = [mark](std::size_t n) { std::atomic_ref<std::uint8_t>(mark[n]).store(1, std::memory_order_relaxed); };
 #pragma omp parallel for schedule(static) reduction(min : lo) reduction(max : hi) if (par)
-  for (std::size_t h = 0; h < nh; ++h) {
-    const std::size_t cell = holders_[h];
-    set_mark(cell);
-    if (bulk[cell] == kBulk) {
-      for (int i = 1; i < Q; ++i) set_mark(cell + off[i]);
-      lo = std::min(lo, cell - off_min_);
-      hi = std::max(hi, cell + off_max_);
-      continue;
+    for (std::size_t h = 0; h < nh; ++h) {
+      const std::size_t cell = holders_[h];
+      set_mark(cell);
+      if (bulk[cell] == kBulk) {
+        for (int i = 1; i < Q; ++i) set_mark(cell + off[i]);
+        lo = std::min(lo, cell - off_min_);
+        hi = std::max(hi, cell + off_max_);
+        continue;
+      }
+      lo = std::min(lo, cell);
+      hi = std::max(hi, cell);
+      for (int i = 1; i < Q; ++i) {
+        const std::ptrdiff_t n = resolve(cell + off[i]);
+        if (n < 0) continue;
+        set_mark(std::size_t(n));
+        lo = std::min(lo, std::size_t(n));
+        hi = std::max(hi, std::size_t(n));
+      }
     }
-    lo = std::min(lo, cell);
-    hi = std::max(hi, cell);
-    for (int i = 1; i < Q; ++i) {
-      const std::ptrdiff_t n = resolve(cell + off[i]);
-      if (n < 0) continue;
-      set_mark(std::size_t(n));
-      lo = std::min(lo, std::size_t(n));
-      hi = std::max(hi, std::size_t(n));
-    }
-  }
-  hi = std::min(hi, mark_.size() - 1);
-  const std::size_t span = hi >= lo ? hi - lo + 1 : 0;
-  collect_.run(span, [mark, lo](std::size_t k) { return mark[lo + k] != 0; }, [lo](std::size_t k) { return lo + k; },
-               touched_, span > 8 * p_.parallel_cells);
+    hi = std::min(hi, mark_.size() - 1);
+    const std::size_t span = hi >= lo ? hi - lo + 1 : 0;
+    collect_.run(span, [mark, lo](std::size_t k) { return mark[lo + k] != 0; }, [lo](std::size_t k) { return lo + k; },
+                 touched_, span > 8 * p_.parallel_cells);
   }
   const std::size_t nt = touched_.size();
   constexpr int L = Q - 1;  // links per cell
