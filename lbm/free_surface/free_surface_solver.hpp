@@ -1181,11 +1181,11 @@ void FreeSurfaceSolver<T, Relax>::accumulate_wall_impulse() {
   using namespace d3q19;
   // This step's momentum per wall in kOrderedSumBlocks blocks of the cell list (lbm/ordered_sum.hpp:
   // the same bits on any thread count), added to the running sums in block order. Threaded with
-  // the step's other loops: `simulate` tracks every wall (the main job's 8 walls: 0.4-0.5 ms a step
-  // serial, docs/performance.md, session 20).
+  // the step's other loops (so the threaded tests, ParallelThresholds::always, run it): `simulate`
+  // tracks every wall (the main job's 8 walls: 0.4-0.5 ms a step serial, docs/performance.md, session 20).
   const std::size_t nw = impulse_.size(), nc = impulse_cells_.size();
   impulse_part_.assign(std::size_t(kOrderedSumBlocks) * nw, {0.0, 0.0, 0.0});  // (capacity kept: no allocation)
-#pragma omp parallel for schedule(static) if (active_cells_ > p_.parallel.free_surface_cells && nc > 4096)
+#pragma omp parallel for schedule(static) if (active_cells_ > p_.parallel.free_surface_cells)
   for (int b = 0; b < kOrderedSumBlocks; ++b) {
     std::array<double, 3>* part = impulse_part_.data() + std::size_t(b) * nw;
     for (std::size_t q = nc * std::size_t(b) / kOrderedSumBlocks; q < nc * std::size_t(b + 1) / kOrderedSumBlocks; ++q) {
