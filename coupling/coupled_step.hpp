@@ -29,6 +29,7 @@
 
 #include "coupling/fines/fines_model.hpp"
 #include "coupling/psm/psm_coupler.hpp"
+#include "lbm/free_surface/cell_flags.hpp"
 #include "coupling/water_volume.hpp"
 #include "coupling/watchdog_error.hpp"
 #include "dem/dem_system.hpp"
@@ -105,6 +106,7 @@ class CoupledStepT {
  private:
   void choose_substeps();
   void conserve_water();
+  void build_coverage();
   static constexpr bool kFreeSurface = requires(Fluid& f) { f.add_mass_in_flight(0.0); };
   Fluid& fluid_;
   dem::System& dem_;
@@ -113,6 +115,7 @@ class CoupledStepT {
   psm::PsmCouplerOf<typename Fluid::value_type> psm_;
   fines::FinesModel fines_;
   std::vector<dem::Vec3> force_, torque_;
+  std::vector<psm::ClosureSample> closure_;  // the fluid at each particle (drag closure only)
   int n_sub_ = 1;
   std::size_t n_particles_checked_ = std::size_t(-1);
   StageTimes times_;

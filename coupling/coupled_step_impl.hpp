@@ -7,20 +7,27 @@ namespace coupling {
 
 namespace detail {
 using clock = std::chrono::steady_clock;
+// The coupler's parameters with the fluid's lattice gravity (the drag closure's buoyancy term).
+template <class Fluid>
+psm::PsmParams psm_params(const CouplingParams& p, const Fluid& f) {
+  psm::PsmParams q = p.psm;
+  q.gravity = f.params().gravity;
+  return q;
+}
 inline double since(clock::time_point t0) { return std::chrono::duration<double>(clock::now() - t0).count(); }
 }  // namespace detail
 
 template <class Fluid>
 CoupledStepT<Fluid>::CoupledStepT(Fluid& fluid, dem::System& dem, const lbm::UnitConverter& units,
                             const CouplingParams& p)
-    : fluid_(fluid), dem_(dem), units_(units), p_(p), psm_(fluid.geometry(), fluid.fluid_spans(), units, p.psm),
+    : fluid_(fluid), dem_(dem), units_(units), p_(p), psm_(fluid.geometry(), fluid.fluid_spans(), units, detail::psm_params(p, fluid)),
       fines_(fluid.geometry(), fluid.fluid_spans(), units, p.fines) {
   if (p_.fines.mode != fines::Mode::off && !fluid_.has_rheology_fields())
     throw std::invalid_argument("coupling: fines need the fluid's per-cell density and viscosity fields");
   fluid_.attach_coverage(&psm_.coverage());
   choose_substeps();
   if constexpr (kFreeSurface) {  // the coverage of the start, so that W is the water from the first record on
-    psm_.build(dem_.particles());  // (the particles present now are in the water: W excludes them)
+    build_coverage();  // (the particles present now are in the water: W excludes them)
     water0_ = water_volume();
     broken0_ = broken_at_coverage_ = dem_.broken_volume();
   } else {
@@ -72,7 +79,7 @@ void CoupledStepT<Fluid>::update_coverage() {
                           std::to_string(P.id[i]) + " has a non-finite position before the coverage. Likely cause: the "
                           "fluid forces on it are non-finite (the fluid blew up: lower time.lattice_velocity or dt)");
     }
-  psm_.build(P);
+  build_coverage();
   broken_at_coverage_ = dem_.broken_volume();  // the coverage and the broken volume of one instant
   if (water0_pending_) {  // resumed from a checkpoint written before displacement existed
     water0_ = water_volume();
@@ -80,6 +87,57 @@ void CoupledStepT<Fluid>::update_coverage() {
     water0_pending_ = false;
   }
   times_.coverage += detail::since(t0);
+}
+
+// The coverage of the particles now; with the drag closure, of the fluid at each of them too:
+// velocity, density and viscosity factor trilinear over the 8 cell centres about the sphere's
+// centre that hold liquid (psm_coupler.hpp, ClosureSample).
+template <class Fluid>
+void CoupledStepT<Fluid>::build_coverage() {
+  const dem::Particles& P = dem_.particles();
+  if (!p_.psm.drag.active()) return psm_.build(P);
+  const lbm::Grid& g = fluid_.grid();
+  const auto per = fluid_.geometry().periodic();
+  const int n[3] = {g.nx, g.ny, g.nz};
+  closure_.resize(P.size());
+#pragma omp parallel for schedule(static) if (P.size() > p_.psm.parallel.coverage_spheres)
+  for (std::size_t i = 0; i < P.size(); ++i) {
+    const auto cx = psm_.to_lattice(P.x[i]);
+    const int b[3] = {int(std::floor(cx[0])), int(std::floor(cx[1])), int(std::floor(cx[2]))};
+    const double f[3] = {cx[0] - b[0], cx[1] - b[1], cx[2] - b[2]};
+    psm::ClosureSample s{{0.0, 0.0, 0.0}, 0.0, 0.0};
+    double wsum = 0.0;
+    for (int k = 0; k < 8; ++k) {
+      int q[3] = {b[0] + (k & 1), b[1] + ((k >> 1) & 1), b[2] + ((k >> 2) & 1)};
+      bool inside = true;
+      for (int a = 0; a < 3; ++a) {
+        if (per[a]) q[a] = ((q[a] - 1) % n[a] + n[a]) % n[a] + 1;
+        else if (q[a] < 1 || q[a] > n[a]) inside = false;
+      }
+      if (!inside) continue;
+      const std::size_t c = g.index(q[0], q[1], q[2]);
+      if (fluid_.geometry().wall(c) != lbm::Geometry::kFluid) continue;
+      if constexpr (kFreeSurface)
+        if (!fluid_.holds_fluid(c)) continue;
+      const double w = ((k & 1) ? f[0] : 1.0 - f[0]) * ((k & 2) ? f[1] : 1.0 - f[1]) * ((k & 4) ? f[2] : 1.0 - f[2]);
+      if (!(w > 0.0)) continue;
+      const auto u = fluid_.velocity(c);
+      for (int a = 0; a < 3; ++a) s.u[a] += w * u[a];
+      s.rho_f += w * fluid_.fluid_density(c);
+      s.mu_factor += w * fluid_.viscosity_multiplier(c);
+      wsum += w;
+    }
+    if (wsum > 0.0) {
+      for (double& u : s.u) u /= wsum;
+      s.rho_f /= wsum;
+      s.mu_factor /= wsum;
+    } else {
+      s.rho_f = s.mu_factor = 1.0;  // no liquid about it: the closure acts nowhere this step
+    }
+    closure_[i] = s;
+  }
+  if constexpr (kFreeSurface) psm_.build(P, &closure_, fluid_.flags_data(), lbm::fs::kLiquid | lbm::fs::kInterface);
+  else psm_.build(P, &closure_);
 }
 
 template <class Fluid>

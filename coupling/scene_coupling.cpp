@@ -11,6 +11,12 @@ CouplingSI read_coupling(const std::optional<Table>& coupling, const std::option
   if (coupling) {
     s.subcells = int(coupling->integer_or("subcells", 5, 1, 16));
     s.coverage_snap = coupling->number_or("coverage_snap", 0.0, {.min = 0.0, .max = 0.5}, "cells");
+    s.drag = coupling->choice_or("drag", "resolved", {"resolved", "di_felice"});
+    if (s.drag == "di_felice") {
+      s.resolved_diameter = coupling->number_or("resolved_diameter", 8.0, {.min = 0.0, .min_inclusive = false}, "cells");
+    } else if (coupling->has("resolved_diameter")) {
+      coupling->fail("resolved_diameter", "is a key of coupling.drag = \"di_felice\" only (here \"resolved\")");
+    }
     s.dem_substeps = int(coupling->integer_or("dem_substeps", 0, 0, 100000));
     s.dem_dt_max = coupling->number_or("dem_dt_max", 0.0, {.min = 0.0, .min_inclusive = false}, "s");
     if (coupling->has("displacement") && !free_surface)
@@ -44,9 +50,13 @@ CouplingSI read_coupling(const std::optional<Table>& coupling, const std::option
   return s;
 }
 
-coupling::CouplingParams coupling_params(const CouplingSI& s, double rho_fluid, double rho_breakable) {
+coupling::CouplingParams coupling_params(const CouplingSI& s, double rho_fluid, double rho_breakable,
+                                         double viscosity) {
   coupling::CouplingParams p;
   p.psm.subcells = s.subcells;
+  p.psm.drag.model = s.drag == "di_felice" ? coupling::psm::DragModel::di_felice : coupling::psm::DragModel::resolved;
+  p.psm.drag.resolved_diameter = s.resolved_diameter;
+  p.psm.viscosity = viscosity;
   p.psm.snap = s.coverage_snap;
   p.dem_substeps = s.dem_substeps;
   p.dem_dt_max = s.dem_dt_max;

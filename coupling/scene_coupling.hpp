@@ -7,6 +7,10 @@
 //                coverage_snap number in [0, 0.5] [cells], default 0 (the exact path): sphere centres
 //                              rounded to multiples of it for the overlaps, which a sphere then
 //                              reuses while its rounded centre stays (coupling/psm/psm_coupler.hpp)
+//                drag          "resolved" (default: B = E, the partially saturated cells' own drag) |
+//                              "di_felice": spheres below resolved_diameter take Di Felice's (1994)
+//                              drag through the solid term (coupling/psm/drag_closure.hpp, docs/psm.md)
+//                resolved_diameter  number > 0 [cells], default 8 (di_felice only)
 //                dem_substeps  integer in [0, 100000], default 0: DEM steps per fluid step, 0 = from
 //                              the two time steps (ceil(dt_fluid / dt_dem_max))
 //                dem_dt_max    number > 0 [s], optional: caps the DEM step (default: the DEM's own
@@ -45,6 +49,8 @@ namespace scene {
 struct CouplingSI {
   int subcells = 5;
   double coverage_snap = 0.0;  // cells, 0 = the exact path
+  std::string drag = "resolved";   // "resolved" | "di_felice" (coupling/psm/drag_closure.hpp)
+  double resolved_diameter = 8.0;  // cells: di_felice for the spheres below it
   int dem_substeps = 0;
   double dem_dt_max = 0.0;  // s, 0 = DEM limit
   bool displacement = false;  // free surface: true unless the scene says false
@@ -67,6 +73,8 @@ CouplingSI read_coupling(const std::optional<Table>& coupling, const std::option
 
 // Lattice/driver parameters from the SI keys. `rho_fluid` [kg/m^3] is the scene fluid's density,
 // `rho_breakable` the breakable material's (used when [fines] density is not given).
-coupling::CouplingParams coupling_params(const CouplingSI& s, double rho_fluid, double rho_breakable);
+// viscosity [Pa s]: the liquid's (the drag closure's mu_f)
+coupling::CouplingParams coupling_params(const CouplingSI& s, double rho_fluid, double rho_breakable,
+                                         double viscosity = 1e-3);
 
 }  // namespace scene

@@ -299,7 +299,7 @@ Simulation::Simulation(const scene::Scene& s) : scene_(s) {
     spec.walls = int(wall_names_.size());
     if (dem_) {
       spec.dem = dem_.get();
-      spec.coupling = scene::coupling_params(s.coupling, s.fluid.density, breakable_density(*dem_));
+      spec.coupling = scene::coupling_params(s.coupling, s.fluid.density, breakable_density(*dem_), s.fluid.viscosity);
       if (!(spec.coupling.dem_dt_max > 0.0)) spec.coupling.dem_dt_max = dem_dt_;  // the scene's DEM step at most
       spec.coupling.psm.parallel = fp.parallel;
       spec.coupling.fines.parallel_cells = fp.parallel.fines_cells;
@@ -312,7 +312,7 @@ Simulation::Simulation(const scene::Scene& s) : scene_(s) {
       init(run);
       run->relaxation = p.rheology.active() ? p.rheology.describe() : "newtonian, constant tau";
       if (plain_coupled) {
-        auto cp = scene::coupling_params(s.coupling, s.fluid.density, breakable_density(*dem_));
+        auto cp = scene::coupling_params(s.coupling, s.fluid.density, breakable_density(*dem_), s.fluid.viscosity);
         if (!(cp.dem_dt_max > 0.0)) cp.dem_dt_max = dem_dt_;  // the scene's DEM step at most
         cp.gravity_in_pressure = g_in_pressure;
         if (s.parallel.always) cp.psm.parallel = lbm::ParallelThresholds::always();

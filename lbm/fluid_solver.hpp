@@ -94,6 +94,9 @@ class FluidSolver {
   const std::vector<Span>& fluid_spans() const { return spans_; }
   // rho_f / rho_ref of a cell (1 without the per-cell density field).
   double fluid_density(std::size_t cell) const { return rheo_.density.empty() ? 1.0 : double(rheo_.density[cell]); }
+  double viscosity_multiplier(std::size_t cell) const {
+    return rheo_.multiplier.empty() ? 1.0 : double(rheo_.multiplier[cell]);
+  }
 
   // Binds the step to a relaxation provider; the collision model and the forcing are chosen
   // here from the params, once per scene (used by select_kernel and lbm/rheology/bind_*.cpp).

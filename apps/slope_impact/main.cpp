@@ -8,7 +8,7 @@
 //                                        checkpoint; the scene's [checkpoint] interval too) bit for bit
 //   slope_impact --scene FILE --out DIR  any channel scene (e.g. dry granular, pure water)
 // Options change the scene's resolution and effects: --dx, --end, --young-scale, --grain-scale, --fines,
-// --fines-rheology, --fines-interval, --coverage-snap, --lattice-velocity, --displacement.
+// --fines-rheology, --fines-interval, --coverage-snap, --drag, --lattice-velocity, --displacement.
 // Bad input exits 2 and writes nothing; a tripped watchdog exits 3 (a sweep goes on without that
 // realisation, names it in its stopped.txt and exits 3 at the end); an output error exits 4.
 #include <CLI/CLI.hpp>
@@ -37,7 +37,7 @@ struct Overrides {
   double dx = 0, end = 0, young_scale = 0, grain_scale = 0, lattice_velocity = 0;
   double coverage_snap = -1;  // cells; < 0: the scene's
   int fines_interval = 0;
-  std::string fines, fines_rheology, displacement;
+  std::string fines, fines_rheology, displacement, drag;
 };
 
 // The scene of one case: the Table 2 counts by case number, and the command-line overrides.
@@ -90,6 +90,10 @@ scene::Scene case_scene(scene::Scene s, int case_id, const Overrides& o) {
   if (o.coverage_snap >= 0) {
     if (!(s.effects.fluid && s.effects.particles)) throw scene::SceneError("--coverage-snap: the scene couples no particles to a fluid");
     s.coupling.coverage_snap = o.coverage_snap;
+  }
+  if (!o.drag.empty()) {
+    if (!(s.effects.fluid && s.effects.particles)) throw scene::SceneError("--drag: the scene couples no particles to a fluid");
+    s.coupling.drag = o.drag;
   }
   if (!o.displacement.empty()) {
     if (!(s.effects.free_surface && s.effects.particles))
@@ -219,6 +223,10 @@ int run_main(int argc, char** argv) {
                  "sphere centres rounded to multiples of this [cells] for the PSM overlaps, reused while they stay "
                  "(0: the exact path; docs/psm.md)")
       ->check(CLI::Range(0.0, 0.5));
+  app.add_option("--drag", ov.drag,
+                 "resolved: the partially saturated cells' own drag (B = E); di_felice: Di Felice's drag for the spheres "
+                 "below coupling.resolved_diameter cells (docs/psm.md, \"unresolved spheres\")")
+      ->check(CLI::IsMember({"resolved", "di_felice"}));
   app.add_option("--lattice-velocity", ov.lattice_velocity,
                  "lattice velocity at time.max_velocity, which sets dt (overrides the scene)")
       ->check(CLI::Range(0.01, 0.3));

@@ -25,6 +25,11 @@ PsmCouplerOf<S>::PsmCouplerOf(const lbm::Geometry& geometry, const std::vector<l
   split_.resize(local_.size());
   cov_.uncovered = spans_;
   cov_.parallel_slots = prm_.parallel.psm_slots;
+  cov_.weighted = prm_.drag.active();
+  if (prm_.drag.active() && !(prm_.drag.resolved_diameter > 0.0))
+    throw std::invalid_argument("PsmCoupler: drag.resolved_diameter must be > 0 cells");
+  if (prm_.drag.active() && !(prm_.viscosity > 0.0))
+    throw std::invalid_argument("PsmCoupler: the drag closure needs the liquid's viscosity > 0");
 }
 
 template <class S>
@@ -42,8 +47,13 @@ dem::Vec3 PsmCouplerOf<S>::cell_centre(int x, int y, int z) const {
 }
 
 template <class S>
-void PsmCouplerOf<S>::build(const dem::Particles& p) {
+void PsmCouplerOf<S>::build(const dem::Particles& p, const std::vector<ClosureSample>* closure,
+                            const std::uint8_t* liquid_flags, std::uint8_t liquid_mask) {
   const std::size_t np = p.size();
+  if (prm_.drag.active() && (!closure || closure->size() != np))
+    throw std::invalid_argument("PsmCoupler: the drag closure needs one fluid sample per particle");
+  if (prm_.drag.active() && cov_.weighting != lbm::psm::Weighting::solid_fraction)
+    throw std::invalid_argument("PsmCoupler: the drag closure needs the weighting B = E (solid_fraction)");
   const int n[3] = {grid_.nx, grid_.ny, grid_.nz};
   const int sub = prm_.subcells;
   const int nthreads = std::min(int(local_.size()), omp_get_max_threads());
@@ -85,7 +95,8 @@ void PsmCouplerOf<S>::build(const dem::Particles& p) {
       double total = 0.0;
       for (std::size_t i = 0; i < np; ++i) {
         const double r = units_.length_to_lattice(p.radius[i]);
-        work_[i] = r <= prm_.cic_radius ? 8.0 : (2.0 * r + 2.0) * (2.0 * r + 2.0) * (2.0 * r + 2.0);
+        const double side = unresolved(r) ? kernel_side(r) + 1.0 : 2.0 * r + 2.0;
+        work_[i] = r <= prm_.cic_radius && !unresolved(r) ? 8.0 : side * side * side;
         total += work_[i];
       }
       std::fill(block_start_.begin(), block_start_.end(), np);
@@ -106,7 +117,8 @@ void PsmCouplerOf<S>::build(const dem::Particles& p) {
       pstart_[i + 1] = L.size();  // (the list's length before particle i; made counts below)
       auto cx = to_lattice(p.x[i]);
       const double r = units_.length_to_lattice(p.radius[i]);
-      if (h > 0.0 && r > prm_.cic_radius)
+      const bool kernel = unresolved(r);
+      if (h > 0.0 && r > prm_.cic_radius && !kernel)
         for (int a = 0; a < 3; ++a) cx[a] = h * std::nearbyint(cx[a] / h);
       // the cells that a boundary sample can reach: a sub-cell centre p counts when |p - c| < r + h/2
       // (overlap.hpp) and lies within 1/2 - h/2 of its cell centre, so |i - c| < r + 1/2 per axis
@@ -135,7 +147,7 @@ void PsmCouplerOf<S>::build(const dem::Particles& p) {
         std::atomic_ref<std::int32_t>(slot_of_cell_[cell]).store(-2, std::memory_order_relaxed);
         std::atomic_ref<std::uint8_t>(row_touched_[row]).store(1, std::memory_order_relaxed);
       };
-      OverlapCache* oc = (h > 0.0 && r > prm_.cic_radius) ? &cache_[i] : nullptr;
+      OverlapCache* oc = (h > 0.0 && r > prm_.cic_radius && !kernel) ? &cache_[i] : nullptr;
       if (oc && oc->id == p.id[i] && oc->radius == p.radius[i] && oc->c[0] == cx[0] && oc->c[1] == cx[1] && oc->c[2] == cx[2]) {
         for (const CachedOverlap& o : oc->cells) push(o.cell, o.row, o.eps, dem::Vec3{o.r[0], o.r[1], o.r[2]});
         ++reused;
@@ -164,6 +176,43 @@ void PsmCouplerOf<S>::build(const dem::Particles& p) {
         if (oc) oc->cells.push_back({cell, row, eps, {rr.x, rr.y, rr.z}});
         return true;
       };
+      if (kernel) {
+        // a sphere under the drag closure: its volume spread evenly over the cube of side
+        // L = max(kernel_width d, 2) cells about its centre (exact cube-cell overlaps, renormalised
+        // over the fluid cells), so that a packed bed's solid weight is smooth on the lattice
+        // (drag_closure.hpp: with the sphere's own overlap the liquid runs through the gaps)
+        const double Lk = kernel_side(r), hl = 0.5 * Lk;
+        const double vol = 4.0 / 3.0 * 3.14159265358979323846 * r * r * r;
+        int klo[3], khi[3];
+        for (int a = 0; a < 3; ++a) {
+          klo[a] = int(std::floor(cx[a] - hl + 0.5));
+          khi[a] = int(std::ceil(cx[a] + hl - 0.5));
+        }
+        auto ov = [&](int a, int c) {
+          return std::max(0.0, std::min(c + 0.5, cx[a] + hl) - std::max(c - 0.5, cx[a] - hl));
+        };
+        auto fluid_at = [&](int x, int y, int z) {
+          int q[3] = {x, y, z};
+          for (int a = 0; a < 3; ++a) {
+            if (periodic_[a]) q[a] = ((q[a] - 1) % n[a] + n[a]) % n[a] + 1;
+            else if (q[a] < 1 || q[a] > n[a]) return false;
+          }
+          return geo_.wall(grid_.index(q[0], q[1], q[2])) == lbm::Geometry::kFluid;
+        };
+        double wsum = 0.0;
+        for (int z = klo[2]; z <= khi[2]; ++z)
+          for (int y = klo[1]; y <= khi[1]; ++y)
+            for (int x = klo[0]; x <= khi[0]; ++x)
+              if (fluid_at(x, y, z)) wsum += ov(0, x) * ov(1, y) * ov(2, z);
+        if (wsum > 0.0)
+          for (int z = klo[2]; z <= khi[2]; ++z)
+            for (int y = klo[1]; y <= khi[1]; ++y)
+              for (int x = klo[0]; x <= khi[0]; ++x) {
+                const double wk = ov(0, x) * ov(1, y) * ov(2, z);
+                if (wk > 0.0 && fluid_at(x, y, z)) emit(x, y, z, vol * wk / wsum);
+              }
+        continue;
+      }
       if (r <= prm_.cic_radius) {
         // sphere within a cell: its volume on the 8 nearest cell centres, trilinear weights,
         // renormalised over the fluid cells among them (exact volume, smooth in position)
@@ -315,6 +364,10 @@ void PsmCouplerOf<S>::build(const dem::Particles& p) {
   }
   constexpr std::size_t W = std::size_t(lbm::simd::Vec<S>::width);
   cov_.read_everywhere_if_dense();
+  // the closure's weight per particle, from the fluid at it and the voidage around it (raw fractions)
+  if (prm_.drag.active()) closure_weights_of(p, *closure, liquid_flags, liquid_mask);
+  else kp_.clear();
+  const double* kp = kp_.empty() ? nullptr : kp_.data();
   std::size_t capped = 0;
   double vol = 0.0;
 #pragma omp parallel for schedule(static) reduction(+ : capped, vol) if (slots > prm_.parallel.coverage_slots)
@@ -326,19 +379,22 @@ void PsmCouplerOf<S>::build(const dem::Particles& p) {
       for (std::uint32_t k = by_slot_start_[s]; k < by_slot_start_[s + 1]; ++k) contrib_[by_slot_[k]].eps *= f;
       ++capped;
     }
-    double e = 0, eu[3] = {0, 0, 0}, euu[6] = {0, 0, 0, 0, 0, 0};
+    double e = 0, b = 0, eu[3] = {0, 0, 0}, euu[6] = {0, 0, 0, 0, 0, 0};
     for (std::uint32_t k = by_slot_start_[s]; k < by_slot_start_[s + 1]; ++k) {
       const Contribution& c = contrib_[by_slot_[k]];
       e += c.eps;
-      for (int a = 0; a < 3; ++a) eu[a] += c.eps * c.us[a];
-      euu[0] += c.eps * c.us[0] * c.us[0];
-      euu[1] += c.eps * c.us[1] * c.us[1];
-      euu[2] += c.eps * c.us[2] * c.us[2];
-      euu[3] += c.eps * c.us[0] * c.us[1];
-      euu[4] += c.eps * c.us[0] * c.us[2];
-      euu[5] += c.eps * c.us[1] * c.us[2];
+      const double we = kp ? kp[c.particle] * c.eps : c.eps;  // B_s = k eps_s (1: B = E)
+      b += we;
+      for (int a = 0; a < 3; ++a) eu[a] += we * c.us[a];
+      euu[0] += we * c.us[0] * c.us[0];
+      euu[1] += we * c.us[1] * c.us[1];
+      euu[2] += we * c.us[2] * c.us[2];
+      euu[3] += we * c.us[0] * c.us[1];
+      euu[4] += we * c.us[0] * c.us[2];
+      euu[5] += we * c.us[1] * c.us[2];
     }
     cov_.E[s] = S(std::min(e, 1.0));
+    if (cov_.weighted) cov_.B[s] = S(std::min(b, 1.0));
     for (int a = 0; a < 3; ++a) cov_.EU[a][s] = S(eu[a]);
     bool near_mixed = !lbm::psm::forms_single_second_moments<S>;
     for (std::size_t t = s >= W - 1 ? s - (W - 1) : 0; !near_mixed && t < std::min(s + W, std::size_t(slots)); ++t)
@@ -355,6 +411,79 @@ void PsmCouplerOf<S>::build(const dem::Particles& p) {
   stats_.capped_cells = capped;
   stats_.mixed_cells = mixed;
   stats_.solid_volume = vol;
+}
+
+// The closure's weight k per particle (drag_closure.hpp). The voidage around a sphere: that of the
+// others in the box of blocks (voidage_field.hpp) about its centre, about voidage_width diameters
+// wide, eps = 1 - (V_solid - V_own) / (V_liquid - V_own), from the capped fractions (the box is
+// clipped, not wrapped, at periodic faces).
+template <class S>
+void PsmCouplerOf<S>::closure_weights_of(const dem::Particles& p, const std::vector<ClosureSample>& cs,
+                                         const std::uint8_t* flags, std::uint8_t mask) {
+  const std::size_t np = p.size();
+  kp_.assign(np, 1.0);
+  epsp_.assign(np, 1.0);
+  const DragClosure& dc = prm_.drag;
+  const double dx = units_.dx(), dt = units_.dt(), vs = dx / dt, rho_ref = units_.rho_ref();
+  std::size_t count = 0;
+  double ksum = 0.0, esum = 0.0;
+  auto slot_fraction = [&](std::size_t sl) {
+    double e = 0.0;
+    for (std::uint32_t k = by_slot_start_[sl]; k < by_slot_start_[sl + 1]; ++k) e += contrib_[by_slot_[k]].eps;
+    return std::min(e, 1.0);
+  };
+  // solid and liquid volume per block of cells, and their summed-area tables
+  if (solid_blocks_.empty()) {
+    solid_blocks_.resize(grid_);
+    liquid_blocks_.resize(grid_);
+  }
+  const bool par = np > prm_.parallel.coverage_spheres;
+  solid_blocks_.clear(par);
+  liquid_blocks_.clear(par);
+  solid_blocks_.add_spans(cov_.covered, grid_, [&](const lbm::psm::CoveredSpan& sp, std::uint32_t k) {
+    return slot_fraction(sp.slot + k);
+  }, par);
+  liquid_blocks_.add_spans(spans_, grid_, [&](const lbm::Span& sp, std::uint32_t k) {
+    return (!flags || (flags[sp.start + k] & mask)) ? 1.0 : 0.0;
+  }, par);
+  solid_blocks_.integrate(par);
+  liquid_blocks_.integrate(par);
+  constexpr int B = BlockSums::kBlock;
+#pragma omp parallel for schedule(dynamic, 16) reduction(+ : count, ksum, esum) if (np > prm_.parallel.coverage_spheres)
+  for (std::size_t i = 0; i < np; ++i) {
+    const double r = units_.length_to_lattice(p.radius[i]);
+    if (!unresolved(r)) continue;
+    // voidage
+    const auto cx = to_lattice(p.x[i]);
+    const int hb = int(std::ceil(dc.voidage_width * r / B));
+    int lo[3], hi[3];
+    for (int a = 0; a < 3; ++a) {
+      const int b = (int(std::floor(cx[a] + 0.5)) - 1) / B;
+      lo[a] = b - hb;
+      hi[a] = b + hb;
+    }
+    const double solid = solid_blocks_.box(lo, hi), fluid = liquid_blocks_.box(lo, hi);
+    double own = 0.0;
+    for (std::size_t k = pstart_[i]; k < pstart_[i + 1]; ++k) own += contrib_[k].eps;
+    double eps = fluid - own > 0.5 ? 1.0 - (solid - own) / (fluid - own) : 1.0;
+    eps = std::clamp(eps, dc.min_porosity, 1.0);
+    // slip and the weight
+    const ClosureSample& c = cs[i];
+    const double sx = c.u[0] * vs - p.v[i].x, sy = c.u[1] * vs - p.v[i].y, sz = c.u[2] * vs - p.v[i].z;
+    const double slip = std::sqrt(sx * sx + sy * sy + sz * sz);
+    const double rho = rho_ref * c.rho_f, mu = prm_.viscosity * c.mu_factor;
+    const double d = 2.0 * p.radius[i];
+    const double beta = di_felice_beta(d, slip, eps, rho, mu);
+    const double V = 3.14159265358979323846 / 6.0 * d * d * d;
+    kp_[i] = closure_weight(beta, eps, dt, rho, V);
+    epsp_[i] = eps;
+    ++count;
+    ksum += kp_[i];
+    esum += eps;
+  }
+  stats_.closure_spheres = count;
+  stats_.closure_weight_mean = count ? ksum / double(count) : 0.0;
+  stats_.closure_porosity_mean = count ? esum / double(count) : 0.0;
 }
 
 template class PsmCouplerOf<double>;

@@ -34,6 +34,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "coupling/psm/drag_closure.hpp"
+#include "coupling/psm/voidage_field.hpp"
 #include "dem/particles.hpp"
 #include "lbm/geometry.hpp"
 #include "lbm/parallel_thresholds.hpp"
@@ -58,6 +60,17 @@ struct PsmParams {
   double snap = 0.0;
   std::array<double, 3> origin{0, 0, 0};   // SI position of the lattice's lower corner
   lbm::ParallelThresholds parallel;         // sizes from which the passes are threaded
+  // Drag of the spheres the lattice does not resolve (drag_closure.hpp); resolved: B = E for all.
+  DragClosure drag{};
+  double viscosity = 1e-3;                  // Pa s: the liquid's (the closure's mu_f, times the cell's factor)
+  std::array<double, 3> gravity{0, 0, 0};   // lattice: the fluid's body acceleration (the closure's buoyancy)
+};
+
+// What the closure reads of the fluid at a particle (CoupledStepT fills one per particle).
+struct ClosureSample {
+  double u[3];       // lattice velocity of the liquid at the sphere's centre
+  double rho_f;      // rho_f / rho_ref there
+  double mu_factor;  // viscosity / the liquid's there (fines)
 };
 
 // One (cell, particle) overlap.
@@ -80,6 +93,9 @@ struct CoverageStats {
   std::size_t covered_cells = 0, contributions = 0, capped_cells = 0;
   std::size_t reused = 0;       // sampled spheres whose overlaps were reused (coverage snap)
   std::size_t mixed_cells = 0;  // cells shared by two or more contributions
+  std::size_t closure_spheres = 0;  // spheres under the drag closure
+  double closure_weight_mean = 0;   // their mean weight k (drag_closure.hpp)
+  double closure_porosity_mean = 0; // and voidage
   double solid_volume = 0;  // sum of eps over cells, in cells (lattice volume)
 };
 
@@ -96,8 +112,14 @@ class PsmCouplerOf {
   const CoverageStats& stats() const { return stats_; }
   const PsmParams& params() const { return prm_; }
 
-  // Particles -> solid moments and the two work lists, for the coming fluid step.
-  void build(const dem::Particles& p);
+  // Particles -> solid moments and the two work lists, for the coming fluid step. With a drag
+  // closure (PsmParams::drag), `closure` holds the fluid at each particle (p.size() samples), and
+  // the cells whose liquid_flags & liquid_mask is set are the liquid (null: every fluid cell).
+  void build(const dem::Particles& p, const std::vector<ClosureSample>* closure = nullptr,
+             const std::uint8_t* liquid_flags = nullptr, std::uint8_t liquid_mask = 0);
+  // Per particle of the last build: its weight k in the solid term (1: B = E; empty without closure).
+  const std::vector<double>& closure_weights() const { return kp_; }
+  const std::vector<double>& closure_voidage() const { return epsp_; }  // per particle (1: resolved)
 
   // Kernel outputs of the last fluid step -> force and torque per particle, SI. `rho_f(cell)` gives
   // rho_f/rho_ref (e.g. FluidSolver::fluid_density); both vectors are resized to p.size().
@@ -149,6 +171,14 @@ class PsmCouplerOf {
   std::vector<std::uint8_t> row_touched_;
   std::vector<std::uint32_t> by_slot_start_, by_slot_;  // contributions grouped by slot
   CoverageStats stats_;
+  std::vector<double> kp_;    // per particle: the closure's weight k (empty: B = E for all)
+  std::vector<double> epsp_;  // per particle: the voidage around it (closure)
+  void closure_weights_of(const dem::Particles& p, const std::vector<ClosureSample>& cs, const std::uint8_t* flags,
+                          std::uint8_t mask);
+  BlockSums solid_blocks_, liquid_blocks_;  // the closure's voidage (voidage_field.hpp)
+  // a sphere of radius r [cells] under the closure, and the side of its kernel [cells]
+  bool unresolved(double r) const { return prm_.drag.active() && 2.0 * r < prm_.drag.resolved_diameter; }
+  double kernel_side(double r) const { return std::max(prm_.drag.kernel_width * 2.0 * r, 2.0); }
 };
 
 template <class S>
@@ -162,16 +192,21 @@ void PsmCouplerOf<S>::forces(const dem::Particles& p, DensityFn&& rho_f, std::ve
   const S* q = cov_.q.data();
   const S* m[3] = {cov_.m[0].data(), cov_.m[1].data(), cov_.m[2].data()};
   const double fscale = units_.force_to_si(1.0);
+  const bool closure = !kp_.empty();
+  const double* g = prm_.gravity.data();
 #pragma omp parallel for schedule(dynamic, 4) if (contrib_.size() > prm_.parallel.coverage_contributions)
   for (std::size_t i = 0; i < np; ++i) {
     dem::Vec3 F{}, Tq{};
+    // weight k of the exchange; the buoyancy -eps_s F (F = rho g: q g with B/E = 1) in full (drag_closure.hpp)
+    const double kw = closure ? kp_[i] : 1.0, kb = 1.0 - kw;
     for (std::size_t k = pstart_[i]; k < pstart_[i + 1]; ++k) {
       const Contribution& c = contrib_[k];
       const std::size_t sl = std::size_t(c.slot);
       const double w = c.eps * rho_f(c.cell) * fscale;
       const double qs = double(q[sl]);
-      const dem::Vec3 f{w * (double(m[0][sl]) - qs * c.us[0]), w * (double(m[1][sl]) - qs * c.us[1]),
-                        w * (double(m[2][sl]) - qs * c.us[2])};
+      const dem::Vec3 f{w * (kw * (double(m[0][sl]) - qs * c.us[0]) - kb * qs * g[0]),
+                        w * (kw * (double(m[1][sl]) - qs * c.us[1]) - kb * qs * g[1]),
+                        w * (kw * (double(m[2][sl]) - qs * c.us[2]) - kb * qs * g[2])};
       F += f;
       Tq += dem::cross(dem::Vec3{c.r[0], c.r[1], c.r[2]}, f);
     }

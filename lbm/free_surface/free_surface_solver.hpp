@@ -162,6 +162,7 @@ class FreeSurfaceSolver {
   Relax& relaxation() { return relax_; }
 
   std::uint8_t flag(std::size_t cell) const { return flags_[cell]; }
+  const std::uint8_t* flags_data() const { return flags_.data(); }
   double fill(std::size_t cell) const { return fill_[cell]; }
   // m = rho for liquid cells with double populations (liquid_run_simd.hpp), else the held mass
   double mass(std::size_t cell) const {
@@ -231,6 +232,7 @@ class FreeSurfaceSolver {
   void attach_fluid_fields(T* multiplier, T* density) { multiplier_ = multiplier; density_ = density; }
   bool has_rheology_fields() const { return density_ != nullptr; }
   double fluid_density(std::size_t cell) const { return density_ ? double(density_[cell]) : 1.0; }
+  double viscosity_multiplier(std::size_t cell) const { return multiplier_ ? double(multiplier_[cell]) : 1.0; }
   void set_fluid_density(std::size_t cell, double r) { density_[cell] = T(r); }
   void set_viscosity_multiplier(std::size_t cell, double m) { multiplier_[cell] = T(m); }
   // Per-cell yield stress (lattice stress, caller-owned; lbm/rheology/cell_policies.hpp

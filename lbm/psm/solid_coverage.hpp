@@ -66,6 +66,11 @@ struct SolidCoverageOf {
   std::vector<S> E;
   std::vector<S> EU[3];
   std::vector<S> EUU[6];               // double: read only near mixed = 1
+  // Drag closure (coupling/psm/drag_closure.hpp): the solid weight B = sum_s k_s eps_s the kernel
+  // reads in place of E, and EU, EUU weighted by k_s alike; E stays the solid fraction (fines,
+  // displacement, output). Allocated only when `weighted`.
+  bool weighted = false;
+  std::vector<S> B;
   std::vector<std::uint8_t> mixed;     // 1: read EUU (two or more contributions share the cell, or
                                        // every cell where many are shared: psm_coupler.cpp)
   // outputs per slot, written by the PSM kernel
@@ -98,6 +103,7 @@ struct SolidCoverageOf {
     if (E.size() >= n + kPad) return;
     const std::size_t cap = n + n / 2 + kPad;
     E.resize(cap);
+    if (weighted) B.resize(cap);
     q.resize(cap);
     for (auto& a : EU) a.resize(cap);
     for (auto& a : EUU) a.resize(cap);

@@ -106,7 +106,7 @@ struct SlotArrays {
   S* out4[4];
   bool nt_weighting;
   explicit SlotArrays(SolidCoverageOf<S>& cov)
-      : in10{cov.E.data(),      cov.EU[0].data(),  cov.EU[1].data(),  cov.EU[2].data(),  cov.EUU[0].data(),
+      : in10{cov.weighted ? cov.B.data() : cov.E.data(),      cov.EU[0].data(),  cov.EU[1].data(),  cov.EU[2].data(),  cov.EUU[0].data(),
              cov.EUU[1].data(), cov.EUU[2].data(), cov.EUU[3].data(), cov.EUU[4].data(), cov.EUU[5].data()},
         mixed(cov.mixed.data()),
         out4{cov.q.data(), cov.m[0].data(), cov.m[1].data(), cov.m[2].data()},

@@ -6,3 +6,5 @@ debris_add_test(test_psm
 add_executable(test_psm_long test_drag.cpp test_settling.cpp)
 target_link_libraries(test_psm_long PRIVATE debris_coupling GTest::gtest_main debris_flags)
 target_compile_definitions(test_psm_long PRIVATE DEBRIS_SOURCE_DIR="${PROJECT_SOURCE_DIR}" DEBRIS_PSM_LONG=1)
+# The drag closure of unresolved spheres: packed-bed seepage against Ergun, settling (docs/psm.md, "unresolved spheres").
+debris_add_test(test_psm_unresolved SOURCES test_unresolved_drag.cpp LIBS debris_coupling TIMEOUT 600)

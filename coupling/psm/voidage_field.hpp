@@ -1,0 +1,108 @@
+#pragma once
+// The voidage about a sphere for the drag closure (drag_closure.hpp): solid and liquid volumes
+// summed over blocks of 2 x 2 x 2 cells, with a summed-area table over the blocks so that the
+// sums over any box of blocks cost 8 reads (Crow 1984's summed-area tables, in 3D). The box about
+// a sphere is a few diameters wide (an isolated sphere must see a voidage near 1, a sphere in a bed
+// the bed's), which summed cell by cell would cost thousands of reads per sphere per step.
+// Only liquid cells count as volume (free surface: liquid and interface cells), so a sphere in a
+// sheet a few cells deep is not given the gas above it as voidage.
+#include <omp.h>
+
+#include <algorithm>
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "lbm/grid.hpp"
+#include "lbm/span.hpp"
+
+namespace coupling::psm {
+
+class BlockSums {
+ public:
+  static constexpr int kBlock = 2;  // cells per block edge
+  void resize(const lbm::Grid& g) {
+    n_[0] = (g.nx + kBlock - 1) / kBlock;
+    n_[1] = (g.ny + kBlock - 1) / kBlock;
+    n_[2] = (g.nz + kBlock - 1) / kBlock;
+    v_.assign(std::size_t(n_[0]) * n_[1] * n_[2], 0.0);
+    sat_.assign(std::size_t(n_[0] + 1) * (n_[1] + 1) * (n_[2] + 1), 0.0);
+  }
+  bool empty() const { return v_.empty(); }
+  void clear(bool parallel) {
+#pragma omp parallel for schedule(static) if (parallel)
+    for (std::size_t b = 0; b < v_.size(); ++b) v_[b] = 0.0;
+  }
+  // block of interior cell (x, y, z), 1-based
+  std::size_t block_of(int x, int y, int z) const {
+    return (std::size_t((z - 1) / kBlock) * n_[1] + std::size_t((y - 1) / kBlock)) * n_[0] + std::size_t((x - 1) / kBlock);
+  }
+  void add(std::size_t block, double v) { v_[block] += v; }
+  // Adds value(span, k) of every cell k of every span (memory order: sorted by z) to its block.
+  // Threaded by rows of blocks along z, each thread a contiguous run of spans cut at a block row, so
+  // every block is summed by one thread in span order (the same bits on any thread count).
+  template <class Span, class Value>
+  void add_spans(const std::vector<Span>& spans, const lbm::Grid& g, Value&& value, bool parallel) {
+    const std::size_t ns = spans.size();
+    auto row = [&](std::size_t q) { return (g.coords(spans[q].start)[2] - 1) / kBlock; };
+    auto align = [&](std::size_t q) {  // the first span at or after q that starts a block row
+      if (q == 0 || q >= ns) return std::min(q, ns);
+      const int r = row(q - 1);
+      while (q < ns && row(q) == r) ++q;
+      return q;
+    };
+#pragma omp parallel if (parallel)
+    {
+      const int t = omp_get_thread_num(), nt = omp_get_num_threads();
+      const std::size_t a = align(ns * std::size_t(t) / std::size_t(nt)), b = align(ns * std::size_t(t + 1) / std::size_t(nt));
+      for (std::size_t q = a; q < b; ++q) {
+        const auto c = g.coords(spans[q].start);
+        const std::size_t base = (std::size_t((c[2] - 1) / kBlock) * n_[1] + std::size_t((c[1] - 1) / kBlock)) * n_[0];
+        for (std::uint32_t k = 0; k < spans[q].length; ++k) v_[base + std::size_t((c[0] + int(k) - 1) / kBlock)] += value(spans[q], k);
+      }
+    }
+  }
+  // the table: sat(i, j, k) = sum of the blocks below (i, j, k) on every axis, as three prefix passes
+  // (x, y, z), each threaded over its lines
+  void integrate(bool parallel) {
+    const std::size_t X = std::size_t(n_[0]) + 1, Y = std::size_t(n_[1]) + 1, Z = std::size_t(n_[2]) + 1;
+#pragma omp parallel for schedule(static) if (parallel)
+    for (std::size_t k = 0; k < Z; ++k)
+      for (std::size_t j = 0; j < Y; ++j) {
+        double* line = sat_.data() + (k * Y + j) * X;
+        line[0] = 0.0;
+        double run = 0.0;
+        for (std::size_t i = 1; i < X; ++i) {
+          if (j > 0 && k > 0) run += v_[((k - 1) * n_[1] + (j - 1)) * n_[0] + (i - 1)];
+          line[i] = run;
+        }
+      }
+#pragma omp parallel for schedule(static) if (parallel)
+    for (std::size_t k = 0; k < Z; ++k)
+      for (std::size_t j = 1; j < Y; ++j)
+        for (std::size_t i = 0; i < X; ++i) sat_[(k * Y + j) * X + i] += sat_[(k * Y + j - 1) * X + i];
+#pragma omp parallel for schedule(static) if (parallel)
+    for (std::size_t j = 0; j < Y; ++j)
+      for (std::size_t k = 1; k < Z; ++k)
+        for (std::size_t i = 0; i < X; ++i) sat_[(k * Y + j) * X + i] += sat_[((k - 1) * Y + j) * X + i];
+  }
+  // sum over blocks [lo, hi] (inclusive, clipped to the grid) by their block coordinates
+  double box(const int lo[3], const int hi[3]) const {
+    int a[3], b[3];
+    for (int d = 0; d < 3; ++d) {
+      a[d] = std::max(lo[d], 0);
+      b[d] = std::min(hi[d], n_[d] - 1) + 1;
+      if (b[d] <= a[d]) return 0.0;
+    }
+    const std::size_t X = std::size_t(n_[0]) + 1, Y = std::size_t(n_[1]) + 1;
+    auto at = [&](int i, int j, int k) { return sat_[(std::size_t(k) * Y + std::size_t(j)) * X + std::size_t(i)]; };
+    return at(b[0], b[1], b[2]) - at(a[0], b[1], b[2]) - at(b[0], a[1], b[2]) - at(b[0], b[1], a[2]) +
+           at(a[0], a[1], b[2]) + at(a[0], b[1], a[2]) + at(b[0], a[1], a[2]) - at(a[0], a[1], a[2]);
+  }
+
+ private:
+  int n_[3] = {0, 0, 0};
+  std::vector<double> v_, sat_;
+};
+
+}  // namespace coupling::psm

@@ -1,0 +1,238 @@
+// Spheres a few cells across at the slope case's lattice (dx 1 cm, water, Smagorinsky 0.17, dt from
+// u_lb at 6 m/s), under the drag closure (coupling/psm/drag_closure.hpp):
+//  - seepage through a packed bed of fixed d = 2.4-cell spheres against Ergun (1952), at three
+//    lattice velocities (the partially saturated cells' own drag, B = E, gives 1-3% of Ergun's
+//    seepage, in proportion to dt: measured by the DISABLED_ case, docs/psm.md);
+//  - a single sphere settling in a closed column against the closure's isolated-sphere terminal
+//    velocity (Dallavalle's C_d, which Di Felice's law reduces to at voidage 1).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <utility>
+#include <vector>
+
+#include "dem/packing.hpp"
+#include "psm_fixture.hpp"
+
+using namespace psmtest;
+
+namespace {
+
+struct Seepage {
+  double U;        // superficial velocity [m/s], mean u_z over a clear cross-section
+  double G;        // drag per bed volume [Pa/m]: the spheres' drag / (A L_bed)
+  double eps;      // bed porosity
+  double U_ergun;  // superficial velocity Ergun gives for G at the bed's porosity
+  double U_closure;  // the superficial velocity at which the closure's drag, sphere by sphere at its own
+                     // voidage, sums to G (0 without closure)
+  long steps;
+};
+
+// Ergun (1952): G = 150 mu (1-eps)^2 U / (eps^3 d^2) + 1.75 rho (1-eps) U^2 / (eps^3 d), solved for U.
+double ergun_velocity(double G, double eps, double d, double rho, double mu) {
+  const double a = 1.75 * rho * (1.0 - eps) / (eps * eps * eps * d);
+  const double b = 150.0 * mu * (1.0 - eps) * (1.0 - eps) / (eps * eps * eps * d * d);
+  return (-b + std::sqrt(b * b + 4.0 * a * G)) / (2.0 * a);
+}
+
+// A column W x W cells (no-slip side walls), periodic along z: a bed of spheres of diameter d [m]
+// packed (dem/packing.hpp) into its lower Hb cells, clear water above; the water driven down by a
+// body acceleration a [m/s^2]. dx [m], u_lb the lattice velocity of max_velocity 6 m/s.
+Seepage seepage(double dx, double d, int W, int Hb, int Hc, double a, double u_lb, bool les,
+                coupling::psm::DragModel drag) {
+  const double rho = 1000.0, nu = 1e-6, umax = 6.0;
+  const double dt = u_lb * dx / umax;
+  const lbm::UnitConverter units(dx, dt, rho);
+  const double nu_lb = nu * dt / (dx * dx);
+  // packing
+  std::vector<dem::Material> mats = {material(2000.0), material(2000.0)};
+  dem::PackingSpec ps;
+  ps.box_size = {W * dx, W * dx, Hb * dx};
+  const double target = 0.6 * ps.box_size.x * ps.box_size.y * ps.box_size.z;
+  ps.n_breakable = int(target / (pi / 6.0 * d * d * d));
+  ps.d_breakable = d;
+  ps.d_unbreakable = d;
+  ps.seed = 7;
+  // one packing for every run of a size (settling it is most of this test's time)
+  static std::map<std::pair<double, double>, dem::PackingResult> cache;
+  const auto key = std::make_pair(dx, d);
+  if (!cache.count(key)) cache[key] = dem::pack_release_box(mats, ps);
+  const dem::PackingResult& pk = cache[key];
+  double Vs = 0.0;
+  for (const auto& p : pk.particles) Vs += 4.0 / 3.0 * pi * p.radius * p.radius * p.radius;
+  const double A = (W * dx) * (W * dx);
+  const double Lb = pk.surface_height;
+  const double eps = 1.0 - Vs / (A * Lb);
+
+  lbm::FluidParams fp;
+  fp.model = lbm::CollisionModel::trt;
+  fp.tau = 0.5 + 3.0 * nu_lb;
+  fp.gravity = {0.0, 0.0, -a * dt * dt / dx};
+  if (les) {
+    fp.rheology.smagorinsky = true;
+    fp.rheology.smagorinsky_constant = 0.17;
+  }
+  const int H = Hb + Hc;
+  lbm::FluidSolver<double> fluid(box(W, W, H, {false, false, true}), fp);
+  auto dem = dem_system(2000.0, {0, 0, 0});
+  for (auto p : pk.particles) {
+    p.material = 0;
+    dem->add_particle(p);
+  }
+  coupling::CouplingParams cp;
+  cp.move_particles = false;
+  cp.psm.subcells = 3;
+  cp.psm.drag.model = drag;
+  cp.psm.viscosity = rho * nu;
+  coupling::CoupledStep<double> cs(fluid, *dem, units, cp);
+  const int zc = Hb + Hc / 2;
+  double U = 0.0, U_old = 0.0, Fz = 0.0;
+  long s = 0;
+  const long max_steps = long(2.0 / dt);
+  for (; s < max_steps; ++s) {
+    cs.step();
+    if (s % 100 == 99) {
+      double sum = 0.0;
+      for (int y = 1; y <= W; ++y)
+        for (int x = 1; x <= W; ++x) sum += fluid.velocity(fluid.grid().index(x, y, zc))[2];
+      U = -units.velocity_to_si(sum / (double(W) * W));
+      Fz = 0.0;
+      for (const auto& f : cs.hydro_force()) Fz -= f.z;
+      if (s > 1000 && std::abs(U - U_old) < 1e-5 * std::abs(U)) break;
+      U_old = U;
+    }
+  }
+  // The spheres take the drag and the buoyancy -rho V a of the driving acceleration (a stands in for
+  // gravity: the solid term hands each sphere the body force on the liquid it displaces). Ergun's
+  // gradient is the one beyond that hydrostatic part, so the drag alone: Fz + rho a V_s.
+  const double G = (Fz + rho * a * Vs) / (A * Lb);
+  double U_closure = 0.0;
+  if (drag != coupling::psm::DragModel::resolved) {
+    const auto& ev = cs.psm().closure_voidage();
+    auto G_of = [&](double u) {
+      double g = 0.0;
+      for (std::size_t i = 0; i < ev.size(); ++i)
+        g += coupling::psm::di_felice_beta(d, u, ev[i], rho, rho * nu) / ev[i] * u;
+      return g / (A * Lb);
+    };
+    double lo = 0.0, hi = 10.0;
+    for (int it = 0; it < 100; ++it) (G_of(0.5 * (lo + hi)) < G ? lo : hi) = 0.5 * (lo + hi);
+    U_closure = 0.5 * (lo + hi);
+  }
+  std::printf("  closure: %zu spheres of %zu, mean k %.3g, mean voidage %.3f\n", cs.psm().stats().closure_spheres,
+              pk.particles.size(), cs.psm().stats().closure_weight_mean, cs.psm().stats().closure_porosity_mean);
+  return {U, G, eps, ergun_velocity(G, eps, d, rho, rho * nu), U_closure, s};
+}
+
+}  // namespace
+
+// Tolerances:
+//  - dt: the closure's drag depends on dt only through its explicit lag (the weight k of one step
+//    from the last step's fluid); measured 0.07% apart over u_lb 0.05-0.15, asserted 1%. The
+//    resolved path differs by 3x over the same range.
+//  - the lattice against its closure (the same spheres and voidages, the slip taken as the
+//    superficial velocity): measured +3.9%, from the slip the lattice gives at the sphere's centre,
+//    below the section's mean. Asserted within 6%.
+//  - against Ergun at the bed's porosity: Di Felice and Ergun differ by 7% at eps = 0.41, Re 2900,
+//    and the spheres by the walls and in the top layer have a larger voidage than the bed's mean
+//    (mean 0.442 against 0.409); measured +13%. Asserted within 20%: a grey-cell drag (1.4%) or a
+//    law off by its eps^-chi (a factor 1.5 for 10% in eps) fails.
+TEST(PsmUnresolvedDrag, PackedBedSeepageAgainstErgunAtThreeLatticeVelocities) {
+  std::vector<Seepage> r;
+  for (double u_lb : {0.05, 0.1, 0.15}) {
+    r.push_back(seepage(0.01, 0.024, 20, 20, 12, 5.0, u_lb, true, coupling::psm::DragModel::di_felice));
+    std::printf("u_lb %.2f: U %.4g m/s, G %.4g Pa/m, eps %.3f, Ergun U %.4g m/s (U/U_E %.3f), closure U %.4g "
+                "(U/U_c %.3f), %ld steps\n", u_lb, r.back().U, r.back().G, r.back().eps, r.back().U_ergun,
+                r.back().U / r.back().U_ergun, r.back().U_closure, r.back().U / r.back().U_closure, r.back().steps);
+  }
+  for (const auto& x : r) {
+    EXPECT_NEAR(x.U / r[1].U, 1.0, 0.01);
+    EXPECT_NEAR(x.U / x.U_closure, 1.0, 0.06);
+    EXPECT_NEAR(x.U / x.U_ergun, 1.0, 0.20);
+  }
+}
+
+// The partially saturated cells' own drag on the same bed (docs/psm.md): seepage at 1-3% of Ergun's,
+// in proportion to dt. A measurement, not a test (the reason for the closure).
+TEST(PsmUnresolvedDrag, DISABLED_ResolvedDragOfThePackedBed) {
+  for (double u_lb : {0.05, 0.1, 0.15}) {
+    const Seepage x = seepage(0.01, 0.024, 20, 20, 12, 5.0, u_lb, true, coupling::psm::DragModel::resolved);
+    std::printf("resolved, u_lb %.2f: U %.4g m/s, Ergun U %.4g m/s (U/U_E %.4f)\n", u_lb, x.U, x.U_ergun,
+                x.U / x.U_ergun);
+  }
+}
+
+namespace {
+
+struct Fall {
+  double v;    // mean settling velocity over the last third of the fall [m/s]
+  double v_t;  // the closure's isolated terminal velocity [m/s]
+};
+
+// A sphere of diameter d [m] and density rho_s released at rest near the top of a closed water
+// column W x W x H cells (dx 1 cm), falling under gravity.
+Fall fall(double d, double rho_s, int W, int H, double u_lb) {
+  const double dx = 0.01, rho = 1000.0, nu = 1e-6, g = 9.81;
+  const double dt = u_lb * dx / 6.0;
+  const lbm::UnitConverter units(dx, dt, rho);
+  lbm::FluidParams fp;
+  fp.model = lbm::CollisionModel::trt;
+  fp.tau = 0.5 + 3.0 * nu * dt / (dx * dx);
+  const double g_lb = g * dt * dt / dx;
+  fp.gravity = {0.0, 0.0, -g_lb};
+  fp.rheology.smagorinsky = true;
+  fp.rheology.smagorinsky_constant = 0.17;
+  lbm::FluidSolver<double> fluid(box(W, W, H, {false, false, false}), fp);
+  fluid.initialize([&](int, int, int z, double& r, std::array<double, 3>& u) {
+    r = 1.0 + 3.0 * g_lb * (0.5 * H - (z - 0.5));
+    u = {0, 0, 0};
+  });
+  auto dem = dem_system(rho_s, {0, 0, -g});
+  dem->add_particle({at(units, 0.5 * W + 0.3, 0.5 * W + 0.1, H - 8.0), 0.5 * d, 0, false});
+  coupling::CouplingParams cp;
+  cp.psm.subcells = 3;
+  cp.psm.drag.model = coupling::psm::DragModel::di_felice;
+  cp.psm.viscosity = rho * nu;
+  coupling::CoupledStep<double> cs(fluid, *dem, units, cp);
+  const double z_start = units.length_to_si(H - 8.0 - 0.5), z_end = units.length_to_si(8.0);
+  const double fall_len = z_start - z_end;
+  double t0 = -1, z0 = 0;
+  long s = 0;
+  for (; s < long(5.0 / dt); ++s) {
+    cs.step();
+    const double z = dem->particles().x[0].z;
+    if (t0 < 0 && z < z_start - 2.0 * fall_len / 3.0) { t0 = s * dt; z0 = z; }
+    if (z < z_end) break;
+  }
+  const double v = (z0 - dem->particles().x[0].z) / (s * dt - t0);
+  // (rho_s - rho) g V = (pi/8) C_d rho d^2 v^2, C_d = (0.63 + 4.8/sqrt(Re))^2: solved for v
+  double v_t = 0.1;
+  for (int it = 0; it < 200; ++it) {
+    const double cd = std::pow(0.63 + 4.8 / std::sqrt(rho * v_t * d / (rho * nu)), 2.0);
+    v_t = std::sqrt((rho_s - rho) * g * (d / 6.0) * 8.0 / (cd * rho));
+  }
+  return {v, v_t};
+}
+
+}  // namespace
+
+// Tolerance: the sphere drags the liquid of its own cells along, so the slip the lattice gives at its
+// centre is below its velocity against the still water and it settles faster than the closure's
+// terminal velocity. Estimate: the liquid crossing the sphere's kernel (side L = d) in L / v takes
+// the drag's momentum, a speed of about (1/2) C_d (pi/4) d^2 / L^2 v = 0.18 v at C_d = 0.45, i.e. a
+// slip 18% low and, at C_d ~ const, a settling speed up to 9% high; measured +5.6 to +6.2%. The bar:
+// within 12%, and the same at u_lb 0.1 and 0.2 within 2% (measured 0.6% over 0.05-0.15).
+TEST(PsmUnresolvedDrag, SettlingSphereReachesTheClosuresTerminalVelocity) {
+  std::vector<Fall> f;
+  for (double u_lb : {0.1, 0.2}) {
+    f.push_back(fall(0.024, 2000.0, 16, 110, u_lb));
+    std::printf("u_lb %.2f: settling %.4g m/s, closure terminal %.4g m/s (ratio %.3f)\n", u_lb, f.back().v,
+                f.back().v_t, f.back().v / f.back().v_t);
+  }
+  for (const auto& x : f) {
+    EXPECT_NEAR(x.v / x.v_t, 1.0, 0.12);
+    EXPECT_NEAR(x.v / f[0].v, 1.0, 0.02);
+  }
+}
