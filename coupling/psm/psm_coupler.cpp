@@ -415,8 +415,8 @@ void PsmCouplerOf<S>::build(const dem::Particles& p, const std::vector<ClosureSa
 
 // The closure's weight k per particle (drag_closure.hpp). The voidage around a sphere: that of the
 // others in the box of blocks (voidage_field.hpp) about its centre, about voidage_width diameters
-// wide, eps = 1 - (V_solid - V_own) / (V_liquid - V_own), from the capped fractions (the box is
-// clipped, not wrapped, at periodic faces).
+// wide, eps = 1 - (V_solid - V_own) / (V_liquid - V_own), V_solid the volume of the spheres whose
+// centres the box holds (the box is clipped, not wrapped, at periodic faces).
 template <class S>
 void PsmCouplerOf<S>::closure_weights_of(const dem::Particles& p, const std::vector<ClosureSample>& cs,
                                          const std::uint8_t* flags, std::uint8_t mask) {
@@ -427,11 +427,6 @@ void PsmCouplerOf<S>::closure_weights_of(const dem::Particles& p, const std::vec
   const double dx = units_.dx(), dt = units_.dt(), vs = dx / dt, rho_ref = units_.rho_ref();
   std::size_t count = 0;
   double ksum = 0.0, esum = 0.0;
-  auto slot_fraction = [&](std::size_t sl) {
-    double e = 0.0;
-    for (std::uint32_t k = by_slot_start_[sl]; k < by_slot_start_[sl + 1]; ++k) e += contrib_[by_slot_[k]].eps;
-    return std::min(e, 1.0);
-  };
   // solid and liquid volume per block of cells, and their summed-area tables
   if (solid_blocks_.empty()) {
     solid_blocks_.resize(grid_);
@@ -440,12 +435,22 @@ void PsmCouplerOf<S>::closure_weights_of(const dem::Particles& p, const std::vec
   const bool par = np > prm_.parallel.coverage_spheres;
   solid_blocks_.clear(par);
   liquid_blocks_.clear(par);
-  solid_blocks_.add_spans(cov_.covered, grid_, [&](const lbm::psm::CoveredSpan& sp, std::uint32_t k) {
-    return slot_fraction(sp.slot + k);
-  }, par);
-  liquid_blocks_.add_spans(spans_, grid_, [&](const lbm::Span& sp, std::uint32_t k) {
-    return (!flags || (flags[sp.start + k] & mask)) ? 1.0 : 0.0;
-  }, par);
+  // solid: each sphere's volume on the 8 blocks nearest its centre (trilinear weights over the
+  // blocks inside the grid); the box about a sphere then holds the volume of the spheres whose
+  // centres it holds, smoothed over a block at its faces
+  for (std::size_t i = 0; i < np; ++i) {
+    const auto cx = to_lattice(p.x[i]);
+    double f[3];
+    int b[3];
+    for (int a = 0; a < 3; ++a) {
+      const double u = (cx[a] - 0.5) / BlockSums::kBlock - 0.5;  // block coordinate about block centres
+      b[a] = int(std::floor(u));
+      f[a] = u - b[a];
+    }
+    const double vol = 4.0 / 3.0 * 3.14159265358979323846 * std::pow(units_.length_to_lattice(p.radius[i]), 3);
+    solid_blocks_.deposit(b, f, vol);
+  }
+  liquid_blocks_.add_flags(spans_, grid_, flags, mask, par);
   solid_blocks_.integrate(par);
   liquid_blocks_.integrate(par);
   constexpr int B = BlockSums::kBlock;

@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <vector>
 
 #include "lbm/grid.hpp"
@@ -38,11 +39,28 @@ class BlockSums {
     return (std::size_t((z - 1) / kBlock) * n_[1] + std::size_t((y - 1) / kBlock)) * n_[0] + std::size_t((x - 1) / kBlock);
   }
   void add(std::size_t block, double v) { v_[block] += v; }
-  // Adds value(span, k) of every cell k of every span (memory order: sorted by z) to its block.
-  // Threaded by rows of blocks along z, each thread a contiguous run of spans cut at a block row, so
-  // every block is summed by one thread in span order (the same bits on any thread count).
-  template <class Span, class Value>
-  void add_spans(const std::vector<Span>& spans, const lbm::Grid& g, Value&& value, bool parallel) {
+  // Adds v to the 8 blocks about block coordinate b + f (f in [0, 1) per axis: trilinear weights),
+  // renormalised over those inside the grid.
+  void deposit(const int b[3], const double f[3], double v) {
+    double w[8], sum = 0.0;
+    for (int k = 0; k < 8; ++k) {
+      const int q[3] = {b[0] + (k & 1), b[1] + ((k >> 1) & 1), b[2] + ((k >> 2) & 1)};
+      w[k] = ((k & 1) ? f[0] : 1.0 - f[0]) * ((k & 2) ? f[1] : 1.0 - f[1]) * ((k & 4) ? f[2] : 1.0 - f[2]);
+      for (int a = 0; a < 3; ++a)
+        if (q[a] < 0 || q[a] >= n_[a]) w[k] = 0.0;
+      sum += w[k];
+    }
+    if (!(sum > 0.0)) return;
+    for (int k = 0; k < 8; ++k)
+      if (w[k] > 0.0)
+        v_[(std::size_t(b[2] + ((k >> 2) & 1)) * n_[1] + std::size_t(b[1] + ((k >> 1) & 1))) * n_[0] +
+           std::size_t(b[0] + (k & 1))] += v * w[k] / sum;
+  }
+  // Counts, per block, the cells of the spans (memory order: sorted by z) whose flags & mask is set
+  // (every cell without flags). Threaded by rows of blocks along z, each thread a contiguous run of
+  // spans cut at a block row; 8 flags are tested at a time, so gas rows cost little.
+  void add_flags(const std::vector<lbm::Span>& spans, const lbm::Grid& g, const std::uint8_t* flags, std::uint8_t mask,
+                 bool parallel) {
     const std::size_t ns = spans.size();
     auto row = [&](std::size_t q) { return (g.coords(spans[q].start)[2] - 1) / kBlock; };
     auto align = [&](std::size_t q) {  // the first span at or after q that starts a block row
@@ -51,14 +69,31 @@ class BlockSums {
       while (q < ns && row(q) == r) ++q;
       return q;
     };
+    const std::uint64_t m8 = 0x0101010101010101ull * mask;
 #pragma omp parallel if (parallel)
     {
       const int t = omp_get_thread_num(), nt = omp_get_num_threads();
       const std::size_t a = align(ns * std::size_t(t) / std::size_t(nt)), b = align(ns * std::size_t(t + 1) / std::size_t(nt));
       for (std::size_t q = a; q < b; ++q) {
         const auto c = g.coords(spans[q].start);
-        const std::size_t base = (std::size_t((c[2] - 1) / kBlock) * n_[1] + std::size_t((c[1] - 1) / kBlock)) * n_[0];
-        for (std::uint32_t k = 0; k < spans[q].length; ++k) v_[base + std::size_t((c[0] + int(k) - 1) / kBlock)] += value(spans[q], k);
+        double* line = v_.data() + (std::size_t((c[2] - 1) / kBlock) * n_[1] + std::size_t((c[1] - 1) / kBlock)) * n_[0];
+        const std::uint32_t len = spans[q].length;
+        if (!flags) {
+          for (std::uint32_t k = 0; k < len; ++k) line[(c[0] + int(k) - 1) / kBlock] += 1.0;
+          continue;
+        }
+        const std::uint8_t* fl = flags + spans[q].start;
+        std::uint32_t k = 0;
+        while (k < len) {
+          if (k + 8 <= len) {
+            std::uint64_t w;
+            std::memcpy(&w, fl + k, 8);
+            if ((w & m8) == 0) { k += 8; continue; }
+          }
+          const std::uint32_t e = std::min(len, k + 8);
+          for (; k < e; ++k)
+            if (fl[k] & mask) line[(c[0] + int(k) - 1) / kBlock] += 1.0;
+        }
       }
     }
   }

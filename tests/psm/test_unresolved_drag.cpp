@@ -133,11 +133,11 @@ Seepage seepage(double dx, double d, int W, int Hb, int Hc, double a, double u_l
 //    from the last step's fluid); measured 0.07% apart over u_lb 0.05-0.15, asserted 1%. The
 //    resolved path differs by 3x over the same range.
 //  - the lattice against its closure (the same spheres and voidages, the slip taken as the
-//    superficial velocity): measured +3.9%, from the slip the lattice gives at the sphere's centre,
+//    superficial velocity): measured +3.1%, from the slip the lattice gives at the sphere's centre,
 //    below the section's mean. Asserted within 6%.
 //  - against Ergun at the bed's porosity: Di Felice and Ergun differ by 7% at eps = 0.41, Re 2900,
 //    and the spheres by the walls and in the top layer have a larger voidage than the bed's mean
-//    (mean 0.442 against 0.409); measured +13%. Asserted within 20%: a grey-cell drag (1.4%) or a
+//    (mean 0.445 against 0.409); measured +15%. Asserted within 20%: a grey-cell drag (1.4%) or a
 //    law off by its eps^-chi (a factor 1.5 for 10% in eps) fails.
 TEST(PsmUnresolvedDrag, PackedBedSeepageAgainstErgunAtThreeLatticeVelocities) {
   std::vector<Seepage> r;
