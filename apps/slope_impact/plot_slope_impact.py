@@ -47,7 +47,7 @@ def case_plots(d):
     ax.set_xlabel("t [s]")
     ax.set_ylabel("impact force on the barrier [kN]")
     ax.set_title("%s: impact force (moving average %.2g s)" % (s["label"], s["smoothing_s"]))
-    ax.legend(loc="upper left")
+    ax.legend(loc="lower right")  # the peaks A-C are labelled at the top
     ax.grid(alpha=0.3)
     fig.tight_layout()
     fig.savefig(os.path.join(d, "force_time.png"), dpi=130)

@@ -56,6 +56,33 @@ TEST(PsmScene, DefaultsValuesAndErrors) {
   }
 }
 
+// The drag of unresolved spheres (coupling/psm/drag_closure.hpp): resolved by default, di_felice with
+// its resolved_diameter, and the liquid's viscosity passed through; bad values refused by key.
+TEST(PsmScene, DragClosureKeys) {
+  const auto def = scene::coupling_params(scene::read_coupling(std::nullopt, std::nullopt, "off"), 1000.0, 2000.0);
+  EXPECT_EQ(def.psm.drag.model, coupling::psm::DragModel::resolved);
+  EXPECT_FALSE(def.psm.drag.active());
+  const auto r = SceneReader::from_string("[coupling]\ndrag = \"di_felice\"\nresolved_diameter = 6.0\n");
+  const auto s = scene::read_coupling(r.root().optional_table("coupling"), std::nullopt, "off");
+  const auto p = scene::coupling_params(s, 1000.0, 2000.0, 2.5e-3);
+  EXPECT_EQ(p.psm.drag.model, coupling::psm::DragModel::di_felice);
+  EXPECT_EQ(p.psm.drag.resolved_diameter, 6.0);
+  EXPECT_EQ(p.psm.viscosity, 2.5e-3);
+  auto fails = [](const std::string& toml, const std::string& what) {
+    const auto t = SceneReader::from_string(toml);
+    try {
+      scene::read_coupling(t.root().optional_table("coupling"), std::nullopt, "off");
+    } catch (const scene::SceneError& e) {
+      EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
+      return;
+    }
+    ADD_FAILURE() << "accepted: " << toml;
+  };
+  fails("[coupling]\ndrag = \"ergun\"\n", "drag");
+  fails("[coupling]\nresolved_diameter = 6.0\n", "resolved_diameter");  // a key of di_felice only
+  fails("[coupling]\ndrag = \"di_felice\"\nresolved_diameter = 0.0\n", "resolved_diameter");
+}
+
 // Displacement: on by default with the free surface, off by the scene's word, refused without a surface.
 TEST(PsmScene, DisplacementOnTheFreeSurfaceOnly) {
   EXPECT_TRUE(scene::coupling_params(scene::read_coupling(std::nullopt, std::nullopt, "off", true), 1000.0, 2000.0).displacement);

@@ -172,8 +172,9 @@ struct Fall {
 };
 
 // A sphere of diameter d [m] and density rho_s released at rest near the top of a closed water
-// column W x W x H cells (dx 1 cm), falling under gravity.
-Fall fall(double d, double rho_s, int W, int H, double u_lb) {
+// column W x W x H cells (dx 1 cm), falling under gravity. rho_factor, mu_factor: the liquid's density
+// and viscosity over water's in every cell (the per-cell fields the fines set, Eq. 1-4).
+Fall fall(double d, double rho_s, int W, int H, double u_lb, double rho_factor = 1.0, double mu_factor = 1.0) {
   const double dx = 0.01, rho = 1000.0, nu = 1e-6, g = 9.81;
   const double dt = u_lb * dx / 6.0;
   const lbm::UnitConverter units(dx, dt, rho);
@@ -184,7 +185,15 @@ Fall fall(double d, double rho_s, int W, int H, double u_lb) {
   fp.gravity = {0.0, 0.0, -g_lb};
   fp.rheology.smagorinsky = true;
   fp.rheology.smagorinsky_constant = 0.17;
+  fp.rheology.per_cell_fields = rho_factor != 1.0 || mu_factor != 1.0;
   lbm::FluidSolver<double> fluid(box(W, W, H, {false, false, false}), fp);
+  if (fp.rheology.per_cell_fields)
+    for (int z = 1; z <= H; ++z)
+      for (int y = 1; y <= W; ++y)
+        for (int x = 1; x <= W; ++x) {
+          fluid.set_fluid_density(fluid.grid().index(x, y, z), rho_factor);
+          fluid.set_viscosity_multiplier(fluid.grid().index(x, y, z), mu_factor);
+        }
   fluid.initialize([&](int, int, int z, double& r, std::array<double, 3>& u) {
     r = 1.0 + 3.0 * g_lb * (0.5 * H - (z - 0.5));
     u = {0, 0, 0};
@@ -207,11 +216,12 @@ Fall fall(double d, double rho_s, int W, int H, double u_lb) {
     if (z < z_end) break;
   }
   const double v = (z0 - dem->particles().x[0].z) / (s * dt - t0);
-  // (rho_s - rho) g V = (pi/8) C_d rho d^2 v^2, C_d = (0.63 + 4.8/sqrt(Re))^2: solved for v
+  // (rho_s - rho_f) g V = (pi/8) C_d rho_f d^2 v^2, C_d = (0.63 + 4.8/sqrt(Re))^2: solved for v
+  const double rf = rho * rho_factor, mu = rho * nu * mu_factor;
   double v_t = 0.1;
   for (int it = 0; it < 200; ++it) {
-    const double cd = std::pow(0.63 + 4.8 / std::sqrt(rho * v_t * d / (rho * nu)), 2.0);
-    v_t = std::sqrt((rho_s - rho) * g * (d / 6.0) * 8.0 / (cd * rho));
+    const double cd = std::pow(0.63 + 4.8 / std::sqrt(rf * v_t * d / mu), 2.0);
+    v_t = std::sqrt((rho_s - rf) * g * (d / 6.0) * 8.0 / (cd * rf));
   }
   return {v, v_t};
 }
@@ -235,4 +245,20 @@ TEST(PsmUnresolvedDrag, SettlingSphereReachesTheClosuresTerminalVelocity) {
     EXPECT_NEAR(x.v / x.v_t, 1.0, 0.12);
     EXPECT_NEAR(x.v / f[0].v, 1.0, 0.02);
   }
+}
+
+// The fines' lever on a grain (issue 24, cause 2): in a liquid 1.5 times as dense and 50 times as
+// viscous as water (a fines-laden fluid, Eq. 1-4, set cell by cell) the buoyancy takes rho_f and the
+// drag rho_f and mu_f, so the grain settles at the closure's terminal velocity for that liquid.
+// Tolerances: the self-induced slip of the test above grows with C_d (0.45 in water, 0.62 here: the
+// estimate gives up to 12.5% on the velocity; measured +10.9%), so 15% on the velocity; and 6% on
+// the ratio to water (measured +4.6%): a closure that took water's density for the buoyancy would be
+// off by 40% in the ratio, one that took water's viscosity for the drag by 17%.
+TEST(PsmUnresolvedDrag, FinesLadenLiquidSlowsTheGrainAsTheClosureSays) {
+  const Fall w = fall(0.024, 2000.0, 16, 110, 0.1);
+  const Fall f = fall(0.024, 2000.0, 16, 110, 0.1, 1.5, 50.0);
+  std::printf("water: %.4g (closure %.4g); fines-laden: %.4g (closure %.4g) m/s; ratio %.4f against %.4f\n", w.v, w.v_t,
+              f.v, f.v_t, f.v / w.v, f.v_t / w.v_t);
+  EXPECT_NEAR(f.v / f.v_t, 1.0, 0.15);
+  EXPECT_NEAR((f.v / w.v) / (f.v_t / w.v_t), 1.0, 0.06);
 }

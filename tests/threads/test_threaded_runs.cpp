@@ -116,6 +116,15 @@ TEST(ThreadedRuns, CoupledMiniatureResumedOnTwoThreadsIsBitForBit) {
   expect_threaded_resume("threads_coupled", mini_scene("0.3") + "\n[checkpoint]\ninterval = 0.25\n", "0.15");
 }
 
+// The same with the drag closure of unresolved spheres (the main job's coupling.drag): its weights are
+// formed from the present state alone, so a resumed run has nothing to restore.
+TEST(ThreadedRuns, CoupledMiniatureWithDragClosureResumedOnTwoThreadsIsBitForBit) {
+  std::string t = mini_scene("0.3");
+  replace(t, "[coupling]\nsubcells = 3\n", "[coupling]\nsubcells = 3\ndrag = \"di_felice\"\n");
+  ASSERT_NE(t.find("di_felice"), std::string::npos);
+  expect_threaded_resume("threads_closure", t + "\n[checkpoint]\ninterval = 0.25\n", "0.15");
+}
+
 TEST(ThreadedRuns, CoupledMiniatureOnOneAndTwoThreadsGivesTheSameBitsAndKeepsItsInvariants) {
   if (omp_get_num_procs() < 2) GTEST_SKIP() << "needs 2 cores";
   const auto dir = fresh_dir("threads_mini");
