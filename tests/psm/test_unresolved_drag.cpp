@@ -6,6 +6,7 @@
 //  - a single sphere settling in a closed column against the closure's isolated-sphere terminal
 //    velocity (Dallavalle's C_d, which Di Felice's law reduces to at voidage 1).
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include <cmath>
 #include <cstdio>
@@ -40,8 +41,17 @@ double ergun_velocity(double G, double eps, double d, double rho, double mu) {
 // A column W x W cells (no-slip side walls), periodic along z: a bed of spheres of diameter d [m]
 // packed (dem/packing.hpp) into its lower Hb cells, clear water above; the water driven down by a
 // body acceleration a [m/s^2]. dx [m], u_lb the lattice velocity of max_velocity 6 m/s.
+// One thread: these are physics tests of small boxes (the threaded paths have their own tests,
+// tests/threads); under ctest -j2 two threaded tests oversubscribe the cores tenfold in time.
+struct OneThread {
+  int saved = omp_get_max_threads();
+  OneThread() { omp_set_num_threads(1); }
+  ~OneThread() { omp_set_num_threads(saved); }
+};
+
 Seepage seepage(double dx, double d, int W, int Hb, int Hc, double a, double u_lb, bool les,
                 coupling::psm::DragModel drag) {
+  const OneThread one;
   const double rho = 1000.0, nu = 1e-6, umax = 6.0;
   const double dt = u_lb * dx / umax;
   const lbm::UnitConverter units(dx, dt, rho);
@@ -175,6 +185,7 @@ struct Fall {
 // column W x W x H cells (dx 1 cm), falling under gravity. rho_factor, mu_factor: the liquid's density
 // and viscosity over water's in every cell (the per-cell fields the fines set, Eq. 1-4).
 Fall fall(double d, double rho_s, int W, int H, double u_lb, double rho_factor = 1.0, double mu_factor = 1.0) {
+  const OneThread one;
   const double dx = 0.01, rho = 1000.0, nu = 1e-6, g = 9.81;
   const double dt = u_lb * dx / 6.0;
   const lbm::UnitConverter units(dx, dt, rho);
