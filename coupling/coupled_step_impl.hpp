@@ -119,7 +119,7 @@ void CoupledStepT<Fluid>::build_coverage() {
       if (fluid_.geometry().wall(c) != lbm::Geometry::kFluid) continue;
       if constexpr (kFreeSurface)
         if (!fluid_.holds_fluid(c)) continue;
-      const double w = ((k & 1) ? f[0] : 1.0 - f[0]) * ((k & 2) ? f[1] : 1.0 - f[1]) * ((k & 4) ? f[2] : 1.0 - f[2]);
+      const double w = psm::trilinear_weight(k, f);
       if (!(w > 0.0)) continue;
       const auto u = fluid_.velocity(c);
       for (int a = 0; a < 3; ++a) s.u[a] += w * u[a];

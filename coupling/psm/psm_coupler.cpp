@@ -7,6 +7,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "coupling/psm/trilinear.hpp"
 #include "coupling/psm/overlap.hpp"
 #include "lbm/simd.hpp"
 
@@ -221,7 +222,7 @@ void PsmCouplerOf<S>::build(const dem::Particles& p, const std::vector<ClosureSa
         const double vol = 4.0 / 3.0 * 3.14159265358979323846 * r * r * r;
         double wt[8], wsum = 0.0;
         for (int k = 0; k < 8; ++k) {
-          wt[k] = ((k & 1) ? f[0] : 1.0 - f[0]) * ((k & 2) ? f[1] : 1.0 - f[1]) * ((k & 4) ? f[2] : 1.0 - f[2]);
+          wt[k] = trilinear_weight(k, f);
           int q[3] = {b[0] + (k & 1), b[1] + ((k >> 1) & 1), b[2] + ((k >> 2) & 1)};
           for (int a = 0; a < 3; ++a)
             if (periodic_[a]) q[a] = ((q[a] - 1) % n[a] + n[a]) % n[a] + 1;

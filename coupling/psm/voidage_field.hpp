@@ -14,6 +14,7 @@
 #include <cstring>
 #include <vector>
 
+#include "coupling/psm/trilinear.hpp"
 #include "lbm/grid.hpp"
 #include "lbm/span.hpp"
 
@@ -45,7 +46,7 @@ class BlockSums {
     double w[8], sum = 0.0;
     for (int k = 0; k < 8; ++k) {
       const int q[3] = {b[0] + (k & 1), b[1] + ((k >> 1) & 1), b[2] + ((k >> 2) & 1)};
-      w[k] = ((k & 1) ? f[0] : 1.0 - f[0]) * ((k & 2) ? f[1] : 1.0 - f[1]) * ((k & 4) ? f[2] : 1.0 - f[2]);
+      w[k] = trilinear_weight(k, f);
       for (int a = 0; a < 3; ++a)
         if (q[a] < 0 || q[a] >= n_[a]) w[k] = 0.0;
       sum += w[k];
