@@ -14,12 +14,13 @@ struct FreeSurfaceOptions {
   lbm::fs::Reconstruction reconstruction = lbm::fs::Reconstruction::gas_links;
   double hysteresis = 1e-3;
   double isolated_fill = 1.0;
+  int isolated_liquid_neighbours = 0;
   bool surface_at_fill = true;
   bool free_slip_bed = false;  // bed = "free_slip" (lbm::FreeSurfaceParams::free_slip_bed)
 };
 
 // The [free_surface] table: reconstruction = "gas_links" | "gas_and_normal", hysteresis in [0, 0.1],
-// isolated_fill in [0, 1], pressure_datum = "surface" | "cell_face" (lbm::FreeSurfaceParams::
+// isolated_fill in [0, 1], isolated_liquid_neighbours in 0..4, pressure_datum = "surface" | "cell_face" (lbm::FreeSurfaceParams::
 // surface_at_fill), bed = "no_slip" | "free_slip" (lbm::FreeSurfaceParams::free_slip_bed). Calls
 // finish() on the table.
 FreeSurfaceOptions parse_free_surface(const Table& t);

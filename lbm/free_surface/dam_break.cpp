@@ -136,6 +136,7 @@ DamBreakResult run_impl(const DamBreakSetup& s, const UnitConverter& uc, const S
   p.reconstruction = s.reconstruction;
   p.hysteresis = s.hysteresis;
   p.isolated_fill = s.isolated_fill;
+  p.isolated_liquid_neighbours = s.isolated_liquid_neighbours;
   p.surface_at_fill = s.surface_at_fill;
   p.free_slip_bed = s.free_slip_bed;
   // Walls: back x_min (0), far x_max (1), bed z_min (2), lid z_max (3); periodic span.

@@ -62,6 +62,7 @@ struct DamBreakSetup {
   Reconstruction reconstruction = Reconstruction::gas_links;
   double hysteresis = 1e-3;
   double isolated_fill = 1.0;
+  int isolated_liquid_neighbours = 0;  // FreeSurfaceParams::isolated_liquid_neighbours
   bool surface_at_fill = true;  // FreeSurfaceParams::surface_at_fill
   bool free_slip_bed = false;   // FreeSurfaceParams::free_slip_bed
   bool single_precision = false;

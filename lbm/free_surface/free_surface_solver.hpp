@@ -28,8 +28,9 @@
 //                                       model (BGK/TRT) and any relaxation provider.
 //   2. mark_conversions()          interface -> liquid if m > (1+kappa) rho, -> gas if m < -kappa rho
 //                                  (hysteresis kappa, Thuerey 2007 sec. 4.4); forced conversion of
-//                                  isolated interface cells: no gas neighbour -> liquid, no liquid
-//                                  neighbour (and fill below `isolated_fill`) -> gas.
+//                                  isolated interface cells: no gas neighbour -> liquid, at most
+//                                  `isolated_liquid_neighbours` liquid neighbours (and fill below
+//                                  `isolated_fill`) -> gas.
 //   3. convert_cells()             a cell marked to fill cancels the emptying of its neighbours (no
 //                                  cell is filled and emptied in one step); gas neighbours of filled
 //                                  cells become interface with f^eq(rho_avg, u_avg) of their
@@ -104,7 +105,13 @@ struct FreeSurfaceParams {
   double rho_gas = 1.0;                          // atmospheric density rho_G (no surface tension)
   double hysteresis = 1e-3;                      // kappa
   fs::Reconstruction reconstruction = fs::Reconstruction::gas_links;
-  double isolated_fill = 1.0;  // an interface cell without liquid neighbours empties if eps < this
+  double isolated_fill = 1.0;  // an isolated interface cell (below) empties if eps < this
+  // An interface cell with at most this many liquid neighbours is isolated (Thuerey 2007, sec. 4.4:
+  // none). At 1 a cell joined to the liquid by a single link (the tip of a filament, a bump on the
+  // surface) empties too: its momentum is set almost wholly by its gas-side reconstruction, and at
+  // tau near 1/2 (water at 1 cm) such cells ran away to 4-13 m/s in resting ponds (docs/free_surface.md,
+  // "isolated cells").
+  int isolated_liquid_neighbours = 0;
   // Where the atmosphere's pressure acts (1b): true: at the surface inside the interface cell,
   // x_s = x + n (eps - 1/2) (n the unit normal), the gas density of each reconstructed link being
   // rho_G extrapolated hydrostatically from x_s to the link's midpoint x - c_i/2,
@@ -888,14 +895,15 @@ void FreeSurfaceSolver<T, Relax>::mark_conversions() {
         const double rho = double(rho_[cell]), m = mass_[cell];
         if (m > (1.0 + kappa) * rho) { flags_[cell] |= fs::kToFill; lf.push_back(cell); continue; }
         if (m < -kappa * rho) { flags_[cell] |= fs::kToEmpty; le.push_back(cell); continue; }
-        bool gas = false, liquid = false;
+        bool gas = false;
+        int liquid = 0;
         for (int i = 1; i < Q; ++i) {
           const std::uint8_t fn = flags_[cell + off[i]] & fs::kTypeMask;
           gas |= fn == fs::kGas;
-          liquid |= fn == fs::kLiquid;
+          liquid += fn == fs::kLiquid;
         }
         if (!gas) { flags_[cell] |= fs::kToFill; lf.push_back(cell); ++forced; }
-        else if (!liquid && m < p_.isolated_fill * rho) { flags_[cell] |= fs::kToEmpty; le.push_back(cell); ++forced; }
+        else if (liquid <= p_.isolated_liquid_neighbours && m < p_.isolated_fill * rho) { flags_[cell] |= fs::kToEmpty; le.push_back(cell); ++forced; }
       }
   }
   to_fill_.clear();

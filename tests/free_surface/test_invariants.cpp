@@ -89,3 +89,58 @@ TEST(FreeSurfaceCost, DoubledGasVolumeVisitsTheSameCells) {
   EXPECT_GT(base->active_cells(), 0u);
   EXPECT_LT(double(base->active_cells()), 0.5 * 5 * N * 2 * 37);  // far fewer than the tall box's cells
 }
+
+// Isolated cells (FreeSurfaceParams::isolated_liquid_neighbours): a plus-shaped plateau of five
+// interface cells (fill 0.5) one layer above a resting pool's surface layer, each joined to the
+// liquid by a single link (the liquid cell under the plateau's centre). With the rule at 1 the five
+// empty in the first step and their mass goes to their neighbours; at 0 (Thuerey 2007's rule: no
+// liquid neighbour) they stay. Mass to round-off and no liquid touching gas either way.
+namespace {
+struct PlateauRun {
+  std::size_t forced_first = 0;
+  int plateau_interface_after = 0;  // of the five plateau cells, those still holding fluid
+  double max_drift = 0.0;
+  std::size_t liquid_touching_gas = 0;
+};
+PlateauRun run_plateau(int isolated_liquid_neighbours) {
+  const int nx = 12, ny = 12, nz = 14, x0 = 6, y0 = 6;
+  FreeSurfaceParams p;
+  p.tau = 0.55;
+  p.gravity = {0.0, 0.0, -1e-5};
+  p.isolated_liquid_neighbours = isolated_liquid_neighbours;
+  FreeSurfaceSolver<double> s(Geometry(Grid(nx, ny, nz), {false, false, false}, {0, 0, 0, 0, 0, 0}), p);
+  auto plateau = [&](int x, int y) { return (x == x0 && std::abs(y - y0) <= 1) || (y == y0 && std::abs(x - x0) <= 1); };
+  s.initialize([&](int x, int y, int z, double& fill, double& rho, std::array<double, 3>& u) {
+    fill = z <= 7 ? 1.0 : z == 8 ? ((x == x0 && y == y0) ? 1.0 : 0.5) : (z == 9 && plateau(x, y)) ? 0.5 : 0.0;
+    rho = 1.0;
+    u = {0.0, 0.0, 0.0};
+  });
+  PlateauRun r;
+  const auto& g = s.grid();
+  EXPECT_EQ(s.flag(g.index(x0, y0, 8)), fs::kLiquid) << "the set-up must join the plateau to the liquid by one cell";
+  const double m0 = s.total_mass();
+  for (int n = 0; n < 200; ++n) {
+    s.step();
+    if (n == 0) {
+      r.forced_first = s.last_conversions().forced;
+      for (int x = x0 - 1; x <= x0 + 1; ++x)
+        for (int y = y0 - 1; y <= y0 + 1; ++y)
+          if (plateau(x, y)) r.plateau_interface_after += (s.flag(g.index(x, y, 9)) & (fs::kInterface | fs::kLiquid)) != 0;
+    }
+    r.liquid_touching_gas += s.invariants().liquid_touching_gas;
+    r.max_drift = std::max(r.max_drift, std::fabs(s.total_mass() - m0) / m0);
+  }
+  return r;
+}
+}  // namespace
+
+TEST(FreeSurfaceInvariants, CellsJoinedByOneLiquidLinkEmptyAsIsolated) {
+  const PlateauRun on = run_plateau(1), off = run_plateau(0);
+  EXPECT_EQ(on.plateau_interface_after, 0) << "each plateau cell has one liquid neighbour: isolated at 1";
+  EXPECT_GE(on.forced_first, 5u);
+  EXPECT_EQ(off.plateau_interface_after, 5) << "with the rule at 0 a liquid neighbour keeps them";
+  for (const PlateauRun* r : {&on, &off}) {
+    EXPECT_LT(r->max_drift, 1e-13);
+    EXPECT_EQ(r->liquid_touching_gas, 0u);
+  }
+}

@@ -37,6 +37,10 @@ TEST(DamBreakScene, ShippedSceneLoads) {
 
 TEST(DamBreakScene, MinimalSceneTakesDefaults) {
   EXPECT_EQ(error_of(kMinimal), "");
+  const auto d = scene::parse_dam_break_scene(scene::SceneReader::from_string(kMinimal + "[free_surface]\nisolated_liquid_neighbours = 1\n", "t.toml"),
+                                              DEBRIS_SOURCE_DIR);
+  EXPECT_EQ(d.setup.isolated_liquid_neighbours, 1);
+  EXPECT_EQ(scene::parse_dam_break_scene(scene::SceneReader::from_string(kMinimal, "t.toml"), DEBRIS_SOURCE_DIR).setup.isolated_liquid_neighbours, 0);
 }
 
 TEST(DamBreakScene, BadInputsNameTheKey) {
@@ -45,6 +49,10 @@ TEST(DamBreakScene, BadInputsNameTheKey) {
   EXPECT_NE(error_of(kMinimal + "[free_surface]\npressure_datum = \"face\"\n").find("free_surface.pressure_datum"), std::string::npos);
   EXPECT_NE(error_of(kMinimal + "[free_surface]\nkappa = 0.001\n").find("kappa"), std::string::npos);
   EXPECT_NE(error_of(kMinimal + "[free_surface]\nbed = \"rough\"\n").find("free_surface.bed"), std::string::npos);
+  EXPECT_NE(error_of(kMinimal + "[free_surface]\nisolated_liquid_neighbours = 5\n").find("free_surface.isolated_liquid_neighbours"),
+            std::string::npos);
+  EXPECT_NE(error_of(kMinimal + "[free_surface]\nisolated_liquid_neighbours = 0.5\n").find("free_surface.isolated_liquid_neighbours"),
+            std::string::npos);
   EXPECT_NE(error_of("[dam_break]\ncolumn_width = -1.0\n[fluid]\n[time]\n[reference]\n").find("dam_break.column_width"), std::string::npos);
   EXPECT_NE(error_of("[dam_break]\ncolumn_width = 0.05\ntank_length = 0.06\n[fluid]\n[time]\n[reference]\n").find("dam_break.tank_length"),
             std::string::npos);
