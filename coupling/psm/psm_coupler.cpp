@@ -31,12 +31,6 @@ PsmCouplerOf<S>::PsmCouplerOf(const lbm::Geometry& geometry, const std::vector<l
     throw std::invalid_argument("PsmCoupler: drag.resolved_diameter must be > 0 cells");
   if (prm_.drag.active() && !(prm_.viscosity > 0.0))
     throw std::invalid_argument("PsmCoupler: the drag closure needs the liquid's viscosity > 0");
-  if (prm_.drag.active()) {  // the kernel cells of the widest closure sphere, per thread
-    kernel_cells_per_axis_ = int(std::ceil(std::max(prm_.drag.kernel_width * prm_.drag.resolved_diameter, 2.0))) + 2;
-    const std::size_t n3 = std::size_t(kernel_cells_per_axis_) * kernel_cells_per_axis_ * kernel_cells_per_axis_;
-    kernel_cells_.assign(local_.size(), std::vector<KernelCell>(n3));
-    kernel_overlap_.assign(local_.size(), std::vector<double>(3 * std::size_t(kernel_cells_per_axis_)));
-  }
 }
 
 template <class S>
@@ -187,52 +181,37 @@ void PsmCouplerOf<S>::build(const dem::Particles& p, const std::vector<ClosureSa
         // a sphere under the drag closure: its volume spread evenly over the cube of side
         // L = max(kernel_width d, 2) cells about its centre (exact cube-cell overlaps, renormalised
         // over the fluid cells), so that a packed bed's solid weight is smooth on the lattice
-        // (drag_closure.hpp: with the sphere's own overlap the liquid runs through the gaps). The
-        // overlap is a product of per-axis overlaps; each cell's index and wall test are taken once.
+        // (drag_closure.hpp: with the sphere's own overlap the liquid runs through the gaps)
         const double Lk = kernel_side(r), hl = 0.5 * Lk;
         const double vol = 4.0 / 3.0 * 3.14159265358979323846 * r * r * r;
-        int klo[3], nk[3];
-        double* ov[3];
-        for (int a = 0; a < 3; ++a) ov[a] = kernel_overlap_[std::size_t(t)].data() + std::size_t(a) * std::size_t(kernel_cells_per_axis_);
+        int klo[3], khi[3];
         for (int a = 0; a < 3; ++a) {
           klo[a] = int(std::floor(cx[a] - hl + 0.5));
-          nk[a] = int(std::ceil(cx[a] + hl - 0.5)) - klo[a] + 1;
-          if (nk[a] > kernel_cells_per_axis_)
-            throw std::logic_error("PsmCoupler: a closure sphere's kernel is wider than its scratch");
-          for (int j = 0; j < nk[a]; ++j) {
-            const int c = klo[a] + j;
-            ov[a][j] = std::max(0.0, std::min(c + 0.5, cx[a] + hl) - std::max(c - 0.5, cx[a] - hl));
-          }
+          khi[a] = int(std::ceil(cx[a] + hl - 0.5));
         }
-        KernelCell* kc = kernel_cells_[std::size_t(t)].data();
-        int m = 0;
-        double wsum = 0.0;
-        for (int jz = 0; jz < nk[2]; ++jz)
-          for (int jy = 0; jy < nk[1]; ++jy)
-            for (int jx = 0; jx < nk[0]; ++jx) {
-              const double wk = ov[0][jx] * ov[1][jy] * ov[2][jz];
-              if (!(wk > 0.0)) continue;
-              const int x = klo[0] + jx, y = klo[1] + jy, z = klo[2] + jz;
-              int q[3] = {x, y, z};
-              bool inside = true;
-              for (int a = 0; a < 3; ++a) {
-                if (periodic_[a]) q[a] = ((q[a] - 1) % n[a] + n[a]) % n[a] + 1;
-                else if (q[a] < 1 || q[a] > n[a]) inside = false;
-              }
-              if (!inside) continue;
-              const std::size_t cell = grid_.index(q[0], q[1], q[2]);
-              if (geo_.wall(cell) != lbm::Geometry::kFluid) continue;
-              kc[m++] = {cell, std::size_t(q[2]) * grid_.sy + std::size_t(q[1]), wk, {x - cx[0], y - cx[1], z - cx[2]}};
-              wsum += wk;
-            }
-        if (wsum > 0.0)
-          for (int j = 0; j < m; ++j) {
-            // lever arm to the cell centre, clipped to the sphere (see psm_coupler.hpp)
-            dem::Vec3 rr{units_.length_to_si(kc[j].d[0]), units_.length_to_si(kc[j].d[1]), units_.length_to_si(kc[j].d[2])};
-            const double rn = std::sqrt(dem::dot(rr, rr));
-            if (rn > p.radius[i]) rr = rr * (p.radius[i] / rn);
-            push(kc[j].cell, kc[j].row, vol * kc[j].w / wsum, rr);
+        auto ov = [&](int a, int c) {
+          return std::max(0.0, std::min(c + 0.5, cx[a] + hl) - std::max(c - 0.5, cx[a] - hl));
+        };
+        auto fluid_at = [&](int x, int y, int z) {
+          int q[3] = {x, y, z};
+          for (int a = 0; a < 3; ++a) {
+            if (periodic_[a]) q[a] = ((q[a] - 1) % n[a] + n[a]) % n[a] + 1;
+            else if (q[a] < 1 || q[a] > n[a]) return false;
           }
+          return geo_.wall(grid_.index(q[0], q[1], q[2])) == lbm::Geometry::kFluid;
+        };
+        double wsum = 0.0;
+        for (int z = klo[2]; z <= khi[2]; ++z)
+          for (int y = klo[1]; y <= khi[1]; ++y)
+            for (int x = klo[0]; x <= khi[0]; ++x)
+              if (fluid_at(x, y, z)) wsum += ov(0, x) * ov(1, y) * ov(2, z);
+        if (wsum > 0.0)
+          for (int z = klo[2]; z <= khi[2]; ++z)
+            for (int y = klo[1]; y <= khi[1]; ++y)
+              for (int x = klo[0]; x <= khi[0]; ++x) {
+                const double wk = ov(0, x) * ov(1, y) * ov(2, z);
+                if (wk > 0.0 && fluid_at(x, y, z)) emit(x, y, z, vol * wk / wsum);
+              }
         continue;
       }
       if (r <= prm_.cic_radius) {

@@ -145,14 +145,6 @@ class PsmCouplerOf {
   lbm::psm::SolidCoverageOf<S> cov_;
   std::vector<Contribution> contrib_;             // in particle order
   std::vector<std::vector<Contribution>> local_;  // per thread
-  // build(): a closure sphere's kernel cells (per thread scratch for the widest sphere)
-  int kernel_cells_per_axis_ = 0;
-  struct KernelCell {
-    std::size_t cell, row;
-    double w, d[3];  // overlap weight; offset of the cell centre from the sphere's [cells]
-  };
-  std::vector<std::vector<KernelCell>> kernel_cells_;
-  std::vector<std::vector<double>> kernel_overlap_;  // per axis, kernel_cells_per_axis_ each
   std::vector<std::size_t> pstart_;               // particle -> first contribution
   std::vector<std::int32_t> slot_of_cell_;        // -1: not covered
   std::vector<std::size_t> local_offset_;         // per thread: where its list starts in contrib_
