@@ -39,7 +39,6 @@ class BlockSums {
   void set_limit(const int hi[3]) {
     for (int a = 0; a < 3; ++a) lim_[a] = std::clamp(hi[a], 0, n_[a] - 1);
   }
-  int blocks(int axis) const { return n_[axis]; }
   bool empty() const { return v_.empty(); }
   void clear(bool parallel) {
     const std::size_t lx = std::size_t(lim_[0]) + 1;

@@ -14,6 +14,7 @@
 #include <utility>
 #include <vector>
 
+#include "coupling/psm/voidage_field.hpp"
 #include "dem/packing.hpp"
 #include "psm_fixture.hpp"
 
@@ -272,4 +273,61 @@ TEST(PsmUnresolvedDrag, FinesLadenLiquidSlowsTheGrainAsTheClosureSays) {
               f.v, f.v_t, f.v / w.v, f.v_t / w.v_t);
   EXPECT_NEAR(f.v / f.v_t, 1.0, 0.15);
   EXPECT_NEAR((f.v / w.v) / (f.v_t / w.v_t), 1.0, 0.06);
+}
+
+// The voidage tables kept only up to a limit (coupling/psm/voidage_field.hpp, set_limit): every box
+// within the limit sums to the bits of the whole-grid table, and both to the blocks' brute-force
+// sum (the deposits of solid volume and the liquid flags of a small grid, seeded pseudo-randomly).
+TEST(PsmUnresolvedDrag, VoidageTablesUpToALimitGiveTheWholeTablesBoxSums) {
+  const lbm::Grid g(21, 14, 17);
+  std::vector<lbm::Span> spans;
+  for (int z = 1; z <= g.nz; ++z)
+    for (int y = 1; y <= g.ny; ++y) spans.push_back({g.index(1, y, z), std::uint32_t(g.nx)});
+  std::vector<std::uint8_t> flags(g.cells(), 0);
+  std::uint32_t s = 12345u;
+  auto rnd = [&] { s = s * 1664525u + 1013904223u; return double(s >> 8) / double(1u << 24); };
+  for (int z = 1; z <= g.nz; ++z)
+    for (int y = 1; y <= g.ny; ++y)
+      for (int x = 1; x <= g.nx; ++x) flags[g.index(x, y, z)] = rnd() < 0.7 ? 1 : 0;
+  struct Deposit { int b[3]; double f[3], v; };
+  std::vector<Deposit> deps;
+  for (int i = 0; i < 60; ++i)
+    deps.push_back({{int(rnd() * 11) - 1, int(rnd() * 7) - 1, int(rnd() * 9) - 1}, {rnd(), rnd(), rnd()}, 1.0 + rnd()});
+  auto build = [&](coupling::psm::BlockSums& solid, coupling::psm::BlockSums& liquid, const int* limit) {
+    solid.resize(g);
+    liquid.resize(g);
+    if (limit) { solid.set_limit(limit); liquid.set_limit(limit); }
+    solid.clear(false);
+    liquid.clear(false);
+    for (const Deposit& d : deps) solid.deposit(d.b, d.f, d.v);
+    liquid.add_flags(spans, g, flags.data(), 1, false);
+    solid.integrate(false);
+    liquid.integrate(false);
+  };
+  coupling::psm::BlockSums sw, lw, sl, ll;
+  const int limit[3] = {6, 4, 5};  // of 11 x 7 x 9 blocks
+  build(sw, lw, nullptr);
+  build(sl, ll, limit);
+  int boxes = 0;
+  for (int a = -1; a <= limit[0]; a += 2)
+    for (int b = a; b <= limit[0]; b += 3)
+      for (int c = -1; c <= limit[1]; ++c)
+        for (int e = -1; e <= limit[2]; e += 2) {
+          const int lo[3] = {a, c, e}, hi[3] = {b, limit[1], std::min(e + 2, limit[2])};
+          EXPECT_EQ(sl.box(lo, hi), sw.box(lo, hi));
+          EXPECT_EQ(ll.box(lo, hi), lw.box(lo, hi));
+          // the liquid cells of the box by brute force (the flags' count is exact in doubles)
+          double n = 0.0;
+          for (int z = 1; z <= g.nz; ++z)
+            for (int y = 1; y <= g.ny; ++y)
+              for (int x = 1; x <= g.nx; ++x) {
+                const int q[3] = {(x - 1) / 2, (y - 1) / 2, (z - 1) / 2};
+                bool in = true;
+                for (int k = 0; k < 3; ++k) in = in && q[k] >= std::max(lo[k], 0) && q[k] <= hi[k];
+                if (in && flags[g.index(x, y, z)]) n += 1.0;
+              }
+          EXPECT_EQ(ll.box(lo, hi), n);
+          ++boxes;
+        }
+  EXPECT_GT(boxes, 100);
 }
