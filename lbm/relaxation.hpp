@@ -17,11 +17,17 @@ template <class R>
 struct has_register_form<R, std::enable_if_t<R::register_form>> : std::true_type {};
 
 // Providers whose register form writes a per-cell state byte for every lane say records_state =
-// true: kernels then call the register form only on whole registers of cells they update.
+// true; they keep their writes below flags.end, which a kernel whose partial registers can reach
+// past its work unit sets to the unit's end with bound_state_writes (the lanes past the unit are
+// cells of another thread).
 template <class R, class = void>
 struct records_state : std::false_type {};
 template <class R>
 struct records_state<R, std::enable_if_t<R::records_state>> : std::true_type {};
+template <class R>
+inline void bound_state_writes(R& rates, std::size_t end) {
+  if constexpr (records_state<R>::value) rates.flags.end = end;
+}
 
 // Newtonian fluid, one tau everywhere: no per-cell field.
 template <class T>

@@ -579,7 +579,7 @@ void FreeSurfaceSolver<T, Relax>::kernel(const Col& col) {
 #pragma omp parallel if (active_cells_ > p_.parallel.free_surface_cells)
   {
     const Col col_t = col;
-    const auto rates = bind_rates<T>(col_t, relax_);  // lbm/cell_update.hpp
+    auto rates = bind_rates<T>(col_t, relax_);  // lbm/cell_update.hpp (state writes bounded per span below)
     const UniformAcceleration<T> gravity{{grav[0], grav[1], grav[2]}};
     std::ptrdiff_t off[Q], off_h[Q];  // off_h: the link's horizontal part (free-slip bed)
     int mirror[Q];                    // the link mirrored in the bed plane
@@ -650,21 +650,12 @@ void FreeSurfaceSolver<T, Relax>::kernel(const Col& col) {
       for (int d = 0; d < 3; ++d) __builtin_prefetch(u_p[d] + last, 1, 3);
     };
     // n cells from q in one register: with the wall tests if one of them is next to a wall;
-    // covered: the PSM collision with the slots of cs.
-    // A provider that writes every lane's state byte (records_state) takes a partial register only
-    // when the register's window lies within the span: its lanes past n are then cells this thread
-    // updates later in the span, each writing its own byte (the span's cells are updated in order).
-    std::size_t span_end = 0;  // the current span's end (cell index)
-    auto window_in_span = [&](std::size_t q) { return !records_state<Relax>::value || q + W <= span_end; };
+    // covered: the PSM collision with the slots of cs. A provider that writes every lane's state
+    // byte (records_state) keeps to the span (bound_state_writes, set per span): the lanes of a
+    // partial register past n within the span are cells this thread updates later, in order.
     auto register_cells = [&](std::size_t q, std::size_t n, auto streamed, auto covered,
                               const fs::CoveredSlots<T>* cs) __attribute__((always_inline)) {
       constexpr bool st = decltype(streamed)::value, cv = decltype(covered)::value;
-      if constexpr (records_state<Relax>::value && !cv) {
-        if (n < W && !window_in_span(q)) {  // a partial register at the span's end: cell by cell
-          liquid_run(q, n, std::true_type{});
-          return;
-        }
-      }
       if constexpr (has_register_form<Relax>::value) {
         if (fs::any_byte_set(near_wall + q, int(n)))
           fs::liquid_register<true, st, cv>(in, out, off, q, int(n), flags, fs::kWall, mass, rho_p, u_p, col_t, rates, gravity, cs);
@@ -707,7 +698,7 @@ void FreeSurfaceSolver<T, Relax>::kernel(const Col& col) {
         pf_start = spans_[a].start;
       }
       std::size_t k = 0;
-      span_end = base + len;
+      bound_state_writes(rates, base + len);
       const bool slip_span = p_.free_slip_bed && g.coords(base)[2] == 1;
       while (k < len) {
         // Runs of liquid cells go a register of cells at a time when the provider has a register
@@ -723,14 +714,13 @@ void FreeSurfaceSolver<T, Relax>::kernel(const Col& col) {
             k = k1;
             continue;
           }
-          // liquid cells covered by particles: registers of cells with consecutive slots, a partial
-          // one for the run's end when its window lies within the span; the rest (slot breaks, a
-          // run's end at the span's end) one at a time by the general path below
+          // liquid cells covered by particles: registers of cells with consecutive slots (a partial
+          // one for the run's end); a slot break one cell at a time by the general path below
           while (k1 < len && flags[base + k1] == (fs::kLiquid | fs::kSolid)) ++k1;
           bool done = false;
           while (k < k1) {
             const std::size_t q = base + k, n = std::min(W, k1 - k);
-            if (slot_[q + n - 1] - slot_[q] != n - 1 || (n < W && !window_in_span(q))) break;
+            if (slot_[q + n - 1] - slot_[q] != n - 1) break;
             const fs::CoveredSlots<T> cs{&slots, slot_[q]};
             if (n == W && stream && (q - aligned_cell) % W == 0) register_cells(q, W, std::true_type{}, std::true_type{}, &cs);
             else register_cells(q, n, std::false_type{}, std::true_type{}, &cs);
@@ -741,10 +731,7 @@ void FreeSurfaceSolver<T, Relax>::kernel(const Col& col) {
           if constexpr (std::is_same_v<T, double>) {
             if (k1 == k) {
               while (k1 < len && flags[base + k1] == fs::kInterface) ++k1;
-              // a provider that writes every lane's state byte takes a partial last register only
-              // when its window lies within the span; else the rest of the run goes by the general path
-              const std::size_t whole = (k1 - k) / W * W;
-              const std::size_t run = (whole == k1 - k || window_in_span(base + k + whole)) ? k1 - k : whole;
+              const std::size_t run = k1 - k;
               if (run >= kInterfaceRun) {
                 const fs::InterfaceInputs iface{flags, fill, mass, rho_p, u_p, axis, p_.rho_gas, p_.gravity.data(), use_normal, datum};
                 for (const std::size_t e = k + run; k < e; k += std::min(W, e - k))
@@ -754,8 +741,7 @@ void FreeSurfaceSolver<T, Relax>::kernel(const Col& col) {
             }
             if (k1 == k) {  // interface cells covered by particles, consecutive slots: the same with the solid term
               while (k1 < len && flags[base + k1] == (fs::kInterface | fs::kSolid)) ++k1;
-              const std::size_t whole = (k1 - k) / W * W;
-              const std::size_t run = (whole == k1 - k || window_in_span(base + k + whole)) ? k1 - k : whole;
+              const std::size_t run = k1 - k;
               if (run >= kInterfaceRun && slot_[base + k + run - 1] - slot_[base + k] == run - 1) {
                 const fs::InterfaceInputs iface{flags, fill, mass, rho_p, u_p, axis, p_.rho_gas, p_.gravity.data(), use_normal, datum};
                 for (const std::size_t e = k + run; k < e; k += std::min(W, e - k)) {

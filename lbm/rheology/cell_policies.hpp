@@ -59,11 +59,20 @@ struct PerCellYieldFields {
 
 struct NoFlags {
   inline void operator()(std::size_t, std::uint8_t) const {}
+  inline void lane(std::size_t, std::uint8_t) const {}
 };
 
+// The state byte of a cell. A register form writes one per lane through lane(), which keeps to the
+// cells below `end`: a kernel that updates a partial register at the end of its work unit (a span)
+// sets end to the unit's end (lbm::bound_state_writes), so that the lanes past it, cells of another
+// thread's unit, are not written.
 struct CellFlags {
   std::uint8_t* state;
+  std::size_t end = SIZE_MAX;
   inline void operator()(std::size_t c, std::uint8_t v) const { state[c] = v; }
+  inline void lane(std::size_t c, std::uint8_t v) const {
+    if (c < end) state[c] = v;
+  }
 };
 
 }  // namespace lbm::rheology

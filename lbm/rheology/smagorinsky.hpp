@@ -35,8 +35,9 @@ struct SmagorinskyOmega {
   Flags flags{};
 
   // Also on a register of cells (simd::Vec<T>). With state bytes (CellFlags) the register form
-  // writes the bytes of all its lanes: kernels call it only on whole registers of cells they update
-  // (records_state; the partial registers of a run go cell by cell).
+  // writes the bytes of its lanes below flags.end (records_state): a kernel bounds them by its work
+  // unit's end (lbm::bound_state_writes), and lanes past a partial register's cells within the unit
+  // are cells it updates later.
   static constexpr bool register_form = true;
   static constexpr bool records_state = !std::is_same_v<Flags, rheology::NoFlags>;
 
@@ -63,7 +64,7 @@ struct SmagorinskyOmega {
     const V t = tau_of(b, cells.template at<V>(cell));
     if constexpr (records_state)
       for (int k = 0; k < V::width; ++k)
-        flags(cell + std::size_t(k), t.v[k] > tau_max ? rheology::kClampedHigh
+        flags.lane(cell + std::size_t(k), t.v[k] > tau_max ? rheology::kClampedHigh
                                                       : (t.v[k] < tau_min ? rheology::kClampedLow : rheology::kYielded));
     return V(1) / simd::clamp(t, V(tau_min), V(tau_max));
   }

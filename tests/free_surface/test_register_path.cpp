@@ -7,8 +7,9 @@
 // the same physics that have none (FieldOmega holding the same rate, SmagorinskyOmega with its
 // register form hidden): the same flags in every cell and the same mass and populations to
 // round-off, and with state bytes the same byte in every active cell (a register writes the bytes
-// of all its lanes: a partial one takes the register form only when its window lies within the
-// span, whose later cells overwrite the bytes past it; at a span's end it goes cell by cell).
+// of its lanes below the end of the span it works on: lanes of a partial register past its cells
+// within the span are overwritten by the span's later cells, those past the span's end are not
+// written).
 #include <gtest/gtest.h>
 
 #include <cmath>
