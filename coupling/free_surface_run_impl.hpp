@@ -144,6 +144,7 @@ struct FreeSurfaceRunT final : Simulation::FluidRun {
     r.kinetic_energy = ke * rho_ref * dv * std::pow(uc.dx() / uc.dt(), 2);
     r.mean_velocity_x = n ? uc.velocity_to_si(ux / double(n)) : 0.0;
     r.max_speed = uc.velocity_to_si(umax);
+    r.speed_limited = double(solver.speed_limited());
     r.front_x_liquid = uc.length_to_si(front);
     r.water_volume = (coupled ? coupled->water_volume() : solver.total_mass()) * dv;
     r.wall_forces.resize(nwalls);

@@ -287,6 +287,7 @@ Simulation::Simulation(const scene::Scene& s) : scene_(s) {
     fp.hysteresis = s.free_surface.hysteresis;
     fp.isolated_fill = s.free_surface.isolated_fill;
     fp.isolated_liquid_neighbours = s.free_surface.isolated_liquid_neighbours;
+    fp.interface_speed_limit = units_->velocity_to_lattice(s.free_surface.interface_max_speed);
     fp.surface_at_fill = s.free_surface.surface_at_fill;
     fp.free_slip_bed = s.free_surface.free_slip_bed;
     if (s.parallel.always) fp.parallel = lbm::ParallelThresholds::always();

@@ -32,6 +32,7 @@ struct Record {
   double max_speed = 0;                  // m/s
   std::array<double, 3> max_speed_at{};  // m: the centre of the fastest cell (channel frame)
   double max_speed_fill = 1;             // fill of the fastest cell (free surface; 1 for a plain fluid)
+  double speed_limited = 0;              // interface cells brought down to free_surface.interface_max_speed so far
   double mass_error = 0;                 // relative to the initial fluid mass
   double tau_capped = 0, tau_clamped = 0;  // rheology: cells at the viscosity cap / with tau clamped
   std::vector<std::array<double, 3>> wall_forces;  // N, fluid on each wall, this step (alternates step by step: see below)

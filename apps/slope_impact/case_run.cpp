@@ -92,6 +92,7 @@ CaseSeries run_case(const scene::Scene& sc, const std::string& out, const RunOpt
       {"max_speed_x", "m", "x of that cell's centre (channel frame)"},
       {"max_speed_z", "m", "z of that cell's centre (normal to the bed)"},
       {"max_speed_fill", "1", "fill of that cell (1 liquid, below 1 interface)"},
+      {"speed_limited_cells", "1", "interface cells brought down to free_surface.interface_max_speed since the start"},
       {"wall_time", "s", "wall-clock time since the start"}};
   // the scene's [[probe]] gauges: series columns at every record, probes.h5/.csv on their own clock
   for (const auto& c : sim.probe_columns()) cols.push_back({c.name, c.unit, c.description});
@@ -173,7 +174,7 @@ CaseSeries run_case(const scene::Scene& sc, const std::string& out, const RunOpt
                                      d.granular, r.particles, n0 - r.particles, r.broken_volume, r.solid_volume,
                                      r.fines_volume, r.fines_mean_v, r.fines_mean_yield, r.tau_capped, r.mass_error, r.water_volume, r.kinetic_energy,
                                      r.kinetic_energy_solid, r.max_speed, r.max_speed_at[0], r.max_speed_at[2],
-                                     r.max_speed_fill, wall0 + progress.elapsed()};
+                                     r.max_speed_fill, r.speed_limited, wall0 + progress.elapsed()};
     row.insert(row.end(), r.probes.begin(), r.probes.end());
     series.append(row);
     run.series.insert(run.series.end(), row.begin(), row.end());

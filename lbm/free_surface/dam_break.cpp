@@ -137,6 +137,7 @@ DamBreakResult run_impl(const DamBreakSetup& s, const UnitConverter& uc, const S
   p.hysteresis = s.hysteresis;
   p.isolated_fill = s.isolated_fill;
   p.isolated_liquid_neighbours = s.isolated_liquid_neighbours;
+  p.interface_speed_limit = uc.velocity_to_lattice(s.interface_max_speed);
   p.surface_at_fill = s.surface_at_fill;
   p.free_slip_bed = s.free_slip_bed;
   // Walls: back x_min (0), far x_max (1), bed z_min (2), lid z_max (3); periodic span.

@@ -63,6 +63,7 @@ struct DamBreakSetup {
   double hysteresis = 1e-3;
   double isolated_fill = 1.0;
   int isolated_liquid_neighbours = 0;  // FreeSurfaceParams::isolated_liquid_neighbours
+  double interface_max_speed = 0.0;    // m/s; FreeSurfaceParams::interface_speed_limit (0: none)
   bool surface_at_fill = true;  // FreeSurfaceParams::surface_at_fill
   bool free_slip_bed = false;   // FreeSurfaceParams::free_slip_bed
   bool single_precision = false;

@@ -112,6 +112,13 @@ struct FreeSurfaceParams {
   // tau near 1/2 (water at 1 cm) such cells ran away to 4-13 m/s in resting ponds (docs/free_surface.md,
   // "isolated cells").
   int isolated_liquid_neighbours = 0;
+  // Bound on the speed of interface cells (lattice units; 0: none, the exact path). After each step
+  // an interface cell faster than this has its populations set to the equilibrium at its density
+  // and its velocity scaled to the bound (step 6): its mass is kept, momentum is taken out. Meant
+  // for the runaway cells of a surface at tau near 1/2 (docs/free_surface.md, "Interface speed
+  // bound"), set well above every speed of the flow so that only they meet it; counted
+  // (speed_limited()).
+  double interface_speed_limit = 0.0;
   // Where the atmosphere's pressure acts (1b): true: at the surface inside the interface cell,
   // x_s = x + n (eps - 1/2) (n the unit normal), the gas density of each reconstructed link being
   // rho_G extrapolated hydrostatically from x_s to the link's midpoint x - c_i/2,
@@ -138,6 +145,7 @@ struct FreeSurfaceInvariants {
 
 struct ConversionCounts {
   std::size_t filled = 0, emptied = 0, created = 0, cancelled = 0, forced = 0;
+  std::size_t speed_limited = 0;  // interface cells brought down to FreeSurfaceParams::interface_speed_limit
 };
 
 template <class T, class Relax = ConstantOmega<T>>
@@ -192,6 +200,7 @@ class FreeSurfaceSolver {
   const std::vector<Span>& active_spans() const { return spans_; }
   std::size_t visited_rows() const { return spans_rows_; }
   const ConversionCounts& last_conversions() const { return conv_; }
+  std::size_t speed_limited() const { return speed_limited_; }  // FreeSurfaceParams::interface_speed_limit, all steps
   FreeSurfaceInvariants invariants() const;
 
   // Gauge force (atmosphere rho_G subtracted) that the liquid exerts on wall w through the coming
@@ -269,6 +278,7 @@ class FreeSurfaceSolver {
   void convert_cells();
   void distribute_excess();
   void finish_step();
+  void limit_interface_speed();
 
  private:
   struct Excess {
@@ -353,6 +363,7 @@ class FreeSurfaceSolver {
   std::vector<std::vector<std::size_t>> tl_fill_, tl_empty_;
   double pool_ = 0.0;
   ConversionCounts conv_;
+  std::size_t speed_limited_ = 0;  // interface cells brought down to the speed bound, all steps
   std::variant<BGK, TRT> collision_;
   std::vector<Span> static_spans_;             // interior non-wall cells (PSM coverage domain)
   psm::SolidCoverageOf<T>* coverage_ = nullptr;     // owned by coupling/, or none
@@ -501,8 +512,40 @@ void FreeSurfaceSolver<T, Relax>::step() {
   convert_cells();
   distribute_excess();
   finish_step();
+  if (p_.interface_speed_limit > 0.0) limit_interface_speed();
   if (!impulse_cells_.empty()) accumulate_wall_impulse();
   ++steps_;
+}
+
+// Step 6 (with FreeSurfaceParams::interface_speed_limit): an interface cell faster than the bound
+// takes the equilibrium of its density at its velocity scaled to the bound. The density is the sum
+// of its populations, so its mass and density stay; only momentum (and the non-equilibrium part)
+// goes. The cells are counted in the step's conversion counts and in speed_limited().
+template <class T, class Relax>
+void FreeSurfaceSolver<T, Relax>::limit_interface_speed() {
+  const double lim = p_.interface_speed_limit, lim2 = lim * lim;
+  std::size_t n = 0;
+  const std::size_t nspans = spans_.size();
+#pragma omp parallel for schedule(dynamic, 64) reduction(+ : n) if (active_cells_ > p_.parallel.free_surface_cells)
+  for (std::size_t sp = 0; sp < nspans; ++sp)
+    for (std::uint32_t k = 0; k < spans_[sp].length; ++k) {
+      const std::size_t cell = spans_[sp].start + k;
+      if (!(flags_[cell] & fs::kInterface)) continue;
+      const double u2 = double(u_[0][cell]) * double(u_[0][cell]) + double(u_[1][cell]) * double(u_[1][cell]) +
+                        double(u_[2][cell]) * double(u_[2][cell]);
+      if (!(u2 > lim2)) continue;
+      const double f = lim / std::sqrt(u2);
+      T s[d3q19::Q];
+      T drho = T(0);
+      for (int i = 0; i < d3q19::Q; ++i) drho += f_[i][cell];
+      const T u[3] = {T(double(u_[0][cell]) * f), T(double(u_[1][cell]) * f), T(double(u_[2][cell]) * f)};
+      equilibrium_shifted(drho, T(1) + drho, u, s);
+      for (int i = 0; i < d3q19::Q; ++i) f_[i][cell] = s[i];
+      for (int d = 0; d < 3; ++d) u_[d][cell] = u[d];
+      ++n;
+    }
+  conv_.speed_limited = n;
+  speed_limited_ += n;
 }
 
 // Step 0: periodic ghosts mirror their images (flags and fill always; populations only for

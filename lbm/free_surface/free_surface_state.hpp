@@ -42,6 +42,7 @@ void FreeSurfaceSolver<T, Relax>::save_state(Archive& a, const std::string& pref
   const std::vector<std::uint64_t> conv{conv_.filled, conv_.emptied, conv_.created, conv_.cancelled, conv_.forced};
   a.put(prefix + "/conversions", conv);
   a.put_value(prefix + "/steps", std::int64_t(steps_));
+  a.put_value(prefix + "/speed_limited", std::int64_t(speed_limited_));
   if (!impulse_.empty()) a.put(prefix + "/wall_impulse", impulse_.front().data(), 3 * impulse_.size());
 }
 
@@ -66,6 +67,8 @@ void FreeSurfaceSolver<T, Relax>::restore_state(const Archive& a, const std::str
   a.get(prefix + "/conversions", conv, 5);
   conv_ = {conv[0], conv[1], conv[2], conv[3], conv[4]};
   steps_ = long(a.template value<std::int64_t>(prefix + "/steps"));
+  // (checkpoints written before session 23 hold no count: it starts from 0)
+  speed_limited_ = a.has(prefix + "/speed_limited") ? std::size_t(a.template value<std::int64_t>(prefix + "/speed_limited")) : 0;
   if (!impulse_.empty()) a.get(prefix + "/wall_impulse", impulse_.front().data(), 3 * impulse_.size());
   rebuild_spans();
 }

@@ -14,6 +14,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <memory>
 #include <vector>
 
 #include "lbm/free_surface/free_surface_solver.hpp"
@@ -158,6 +159,50 @@ TEST(FreeSurfaceRegisterPath, NormalRuleEqualsScalarPathDouble) {
   rippled(gas_links_only);
   gas_links_only.step();
   EXPECT_GT(compare(a, gas_links_only).population, 1e-6);
+}
+
+// The interface speed bound (FreeSurfaceParams::interface_speed_limit) on the column of the tests
+// above: above every speed of the run it changes nothing, bit for bit; at 0.8 of the run's top
+// interface speed it acts (cells counted), keeps every interface cell at or below it after each
+// step, conserves mass to round-off and stays stable.
+TEST(FreeSurfaceRegisterPath, InterfaceSpeedBoundActsOnlyAboveItAndKeepsMass) {
+  using Solver = FreeSurfaceSolver<double, ConstantOmega<double>>;
+  struct Run {
+    std::unique_ptr<Solver> s;
+    double vmax = 0.0;  // the top interface speed after a step
+  };
+  auto run = [](double limit) {
+    FreeSurfaceParams p = params(CollisionModel::trt);
+    p.interface_speed_limit = limit;
+    Run r{std::make_unique<Solver>(box(), p, ConstantOmega<double>{1.0 / 0.52})};
+    start(*r.s);
+    for (int k = 0; k < 400; ++k) {
+      r.s->step();
+      r.s->for_each_active([&](std::size_t c, int, int, int) {
+        if (!(r.s->flag(c) & fs::kInterface)) return;
+        const auto u = r.s->velocity(c);
+        r.vmax = std::max(r.vmax, std::sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]));
+      });
+    }
+    return r;
+  };
+  const Run free = run(0.0);
+  ASSERT_GT(free.vmax, 0.05) << "the column must run fast for the bound to mean anything";
+  const Run above = run(1.01 * free.vmax), below = run(0.8 * free.vmax);
+  const Diff same = compare(*free.s, *above.s), changed = compare(*free.s, *below.s);
+  EXPECT_EQ(above.s->speed_limited(), 0u);
+  EXPECT_EQ(same.flag_mismatch, 0u);
+  EXPECT_EQ(same.population, 0.0) << "a bound above every interface cell's speed changes nothing";
+  EXPECT_EQ(same.mass, 0.0);
+  EXPECT_GT(below.s->speed_limited(), 10u) << "a bound below the top speed acts";
+  EXPECT_GT(changed.population + double(changed.flag_mismatch), 1e-6);
+  EXPECT_LE(below.vmax, 0.8 * free.vmax * (1.0 + 1e-12)) << "no interface cell is left above the bound";
+  EXPECT_LT(std::fabs(below.s->total_mass() - free.s->total_mass()) / free.s->total_mass(), 1e-12) << "mass is kept";
+  const auto inv = below.s->invariants();
+  EXPECT_TRUE(inv.finite);
+  EXPECT_EQ(inv.liquid_touching_gas, 0u);
+  std::printf("interface speed bound: top speed %.4f free, %.4f under a bound of %.4f; %zu cells limited\n", free.vmax,
+              below.vmax, 0.8 * free.vmax, below.s->speed_limited());
 }
 
 TEST(FreeSurfaceRegisterPath, SceneHoldsRunsOfInterfaceCells) {

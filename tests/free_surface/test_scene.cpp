@@ -41,6 +41,10 @@ TEST(DamBreakScene, MinimalSceneTakesDefaults) {
                                               DEBRIS_SOURCE_DIR);
   EXPECT_EQ(d.setup.isolated_liquid_neighbours, 1);
   EXPECT_EQ(scene::parse_dam_break_scene(scene::SceneReader::from_string(kMinimal, "t.toml"), DEBRIS_SOURCE_DIR).setup.isolated_liquid_neighbours, 0);
+  // the interface speed bound: none by default, read back in m/s
+  EXPECT_EQ(scene::parse_dam_break_scene(scene::SceneReader::from_string(kMinimal, "t.toml"), DEBRIS_SOURCE_DIR).setup.interface_max_speed, 0.0);
+  EXPECT_EQ(scene::parse_dam_break_scene(scene::SceneReader::from_string(kMinimal + "[free_surface]\ninterface_max_speed = 15.0\n", "t.toml"),
+                                         DEBRIS_SOURCE_DIR).setup.interface_max_speed, 15.0);
 }
 
 TEST(DamBreakScene, BadInputsNameTheKey) {
@@ -53,6 +57,7 @@ TEST(DamBreakScene, BadInputsNameTheKey) {
             std::string::npos);
   EXPECT_NE(error_of(kMinimal + "[free_surface]\nisolated_liquid_neighbours = 0.5\n").find("free_surface.isolated_liquid_neighbours"),
             std::string::npos);
+  EXPECT_NE(error_of(kMinimal + "[free_surface]\ninterface_max_speed = -1.0\n").find("free_surface.interface_max_speed"), std::string::npos);
   EXPECT_NE(error_of("[dam_break]\ncolumn_width = -1.0\n[fluid]\n[time]\n[reference]\n").find("dam_break.column_width"), std::string::npos);
   EXPECT_NE(error_of("[dam_break]\ncolumn_width = 0.05\ntank_length = 0.06\n[fluid]\n[time]\n[reference]\n").find("dam_break.tank_length"),
             std::string::npos);
