@@ -2,12 +2,15 @@
 // study, cases 2 and 6 of the default scene with two packings each (coarse grained x4, dx 4 cm,
 // 0.3 s: the machinery, not a result). Checks: one directory per realisation with its own seed;
 // the sweep summary's means and standard errors against the realisations' own figures; the plots;
-// a resume that reruns only the realisation whose summary is missing and reproduces the summary.
+// a resume that reruns only the realisation whose summary is missing and reproduces the summary;
+// and the trend miniature (case 6 ahead of case 2, by the ensembles' standard errors).
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -122,5 +125,49 @@ TEST(SlopeSweep, ARealisationAWatchdogStopsIsLeftOutAndNamed) {
     EXPECT_NE(slurp(dir / "log").find((out / "case_6" / r).string()), std::string::npos) << "the log must name " << r;
   }
   EXPECT_NE(slurp(dir / "log").find("left out of the sweep summary"), std::string::npos) << slurp(dir / "log");
+  fs::remove_all(dir);
+}
+
+// The trend miniature (issue 20, item 5; the long form is test_slope_trends, outside CTest): cases 2
+// and 6 of the default scene, coarse grained x4 at dx 2 cm, 0.9 s, three packings each. The paper's
+// central finding is that more fines make the mixture more mobile (seed, Sec. 3.2). Case 6's liquid
+// front must reach the gauge (0.2 m upstream of the barrier) and the barrier earlier than case 2's,
+// by more than 3 standard errors of the difference of the means and by more than one cell's crossing
+// time (dx / front velocity: an arrival time is read from a front that moves cell by cell). Measured
+// (seeds 1-3 / 4-6): gauge 0.639 +- 0.003 against 0.592 +- 0.003 s (10 SE) / 0.646 against 0.589
+// (11 SE); barrier 0.706 +- 0.007 against 0.645 +- 0.006 (7 SE) / 10 SE. With `--fines off` the
+// same trend holds (0.628 against 0.589 s at the gauge): it comes from the mixture's composition and
+// its breakage, not from the fines' lever on the liquid (docs/slope_impact.md, "Mobility").
+TEST(SlopeSweep, TrendMiniatureMoreFinesReachTheGaugeAndTheBarrierEarlier) {
+  const fs::path dir = scene_dir("trend");
+  const fs::path out = dir / "out";
+  const double dx = 0.02;
+  const std::string args = "--scene " + (dir / "scene.toml").string() +
+                           " --sweep --cases 2,6 --realisations 3 --grain-scale 4 --dx 0.02 --end 0.9 --no-frames --no-plots "
+                           "--out " + out.string();
+  ASSERT_EQ(run(args, dir / "log"), 0) << slurp(dir / "log");
+  const Csv each = read_csv(out / "sweep_realisations.csv");
+  ASSERT_EQ(each.rows.size(), 6u);
+  auto stats = [&](double case_id, const std::string& f) {  // mean and standard error over the case's rows
+    std::vector<double> v;
+    for (std::size_t r = 0; r < each.rows.size(); ++r)
+      if (each.at(r, "case") == case_id) v.push_back(each.at(r, f));
+    double m = 0, s2 = 0;
+    for (double x : v) m += x / double(v.size());
+    for (double x : v) s2 += (x - m) * (x - m) / double(v.size() - 1);
+    return std::pair<double, double>{m, std::sqrt(s2 / double(v.size()))};
+  };
+  const double v2 = stats(2, "v_front_m_s").first, v6 = stats(6, "v_front_m_s").first;
+  ASSERT_TRUE(std::isfinite(v2) && std::isfinite(v6)) << "a front did not pass the gauge";
+  const double cell_time = dx / std::max(v2, v6);
+  for (const char* f : {"t_arrival_gauge_s", "t_arrival_barrier_s"}) {
+    const auto [m2, se2] = stats(2, f);
+    const auto [m6, se6] = stats(6, f);
+    ASSERT_TRUE(std::isfinite(m2) && std::isfinite(m6)) << f << ": a front did not arrive";
+    const double lead = m2 - m6, se = std::hypot(se2, se6);
+    EXPECT_GT(lead, 3.0 * se) << f << ": case 2 " << m2 << " +- " << se2 << " s, case 6 " << m6 << " +- " << se6;
+    EXPECT_GT(lead, cell_time) << f << ": case 6 leads by " << lead << " s, less than one cell's crossing (" << cell_time << " s)";
+    std::printf("%s: case 2 %.4f +- %.4f s, case 6 %.4f +- %.4f s: lead %.4f s = %.1f SE\n", f, m2, se2, m6, se6, lead, lead / se);
+  }
   fs::remove_all(dir);
 }
