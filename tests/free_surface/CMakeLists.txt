@@ -6,3 +6,5 @@ debris_add_test(test_free_surface
 debris_add_test(test_free_surface_density SOURCES test_density_load.cpp LIBS debris_lbm debris_coupling TIMEOUT 120)
 # Constitutive laws on the free surface through the Simulation assembly (issue 21).
 debris_add_test(test_free_surface_rheology_scene SOURCES test_scene_rheology_run.cpp LIBS debris_lbm debris_coupling TIMEOUT 300)
+# A laminar film down an incline against Nusselt's solution (issue 23, item 4).
+debris_add_test(test_free_surface_film SOURCES test_film.cpp LIBS debris_lbm TIMEOUT 300)
