@@ -51,8 +51,9 @@ struct PsmParams {
   // overlap: exact volume, smooth in position, 8 contributions (the sampled overlap of a sphere of
   // d = 1 cell costs ~50 cells x n^3 samples). 0 switches it off.
   double cic_radius = 0.5;
-  // Coverage snap h [cells]: the overlaps of a sampled sphere are taken at its centre rounded to
-  // the nearest multiple of h on each lattice axis (0: at its centre, the exact path). A sphere whose
+  // Coverage snap h [cells]: the overlaps of a sampled sphere, or the cube of a sphere under the
+  // drag closure (since session 24), are taken at its centre rounded to the nearest multiple of h on
+  // each lattice axis (0: at its centre, the exact path). A sphere whose
   // snapped centre is that of the last build reuses its overlaps (cells, fractions, lever arms) and
   // only its solid velocities are formed anew; the coverage is a function of the particles' present
   // state alone (the same bits with or without the reuse, after a restart, on any thread count).

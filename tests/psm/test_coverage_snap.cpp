@@ -69,13 +69,27 @@ TEST(CoverageSnap, ReuseGivesTheBitsOfAFreshBuild) {
     dem->add_particle({at(units, 2 + (nx - 3) * U(rng), ny * U(rng), 2 + (nz - 3) * U(rng)), units.length_to_si(r), 0, false,
                        {U(rng) - 0.5, U(rng) - 0.5, U(rng) - 0.5}, {10 * U(rng), -10 * U(rng), 5 * U(rng)}});
   }
+  // with the drag closure (since session 24 its kernel cubes are snapped and reused too): the
+  // spheres below 4 cells across take it, the rest the sampled overlap
+  for (const bool closure : {false, true})
   for (const double h : {0.0625, 0.25}) {
     coupling::psm::PsmParams pp;
     pp.subcells = 3;
     pp.snap = h;
     pp.parallel = lbm::ParallelThresholds::always();  // the threaded passes on this small box too
+    if (closure) {
+      pp.drag.model = coupling::psm::DragModel::di_felice;
+      pp.drag.resolved_diameter = 4.0;
+      pp.viscosity = 1e-3;
+    }
+    std::vector<coupling::psm::ClosureSample> samples;
+    auto sample = [&] {  // the fluid at each particle, as the coupled step gives it
+      samples.resize(dem->particles().size());
+      for (auto& c : samples) c = {{0.01 * U(rng), 0.0, -0.01 * U(rng)}, 1.0 + 0.2 * U(rng), 1.0 + U(rng)};
+      return closure ? &samples : nullptr;
+    };
     coupling::psm::PsmCouplerOf<double> reusing(geo, spans, units, pp);
-    reusing.build(dem->particles());
+    reusing.build(dem->particles(), sample());
     EXPECT_EQ(reusing.stats().reused, 0u);
     auto& P = dem->particles();
     for (int round = 0; round < 3; ++round) {
@@ -92,11 +106,19 @@ TEST(CoverageSnap, ReuseGivesTheBitsOfAFreshBuild) {
         std::shuffle(order.begin(), order.end(), rng);
         P.permute(order);
       }
-      reusing.build(P);
+      const auto* cs = sample();
+      reusing.build(P, cs);
       coupling::psm::PsmCouplerOf<double> fresh(geo, spans, units, pp);
-      fresh.build(P);
-      SCOPED_TRACE("h = " + std::to_string(h) + ", round " + std::to_string(round));
+      fresh.build(P, cs);
+      SCOPED_TRACE("h = " + std::to_string(h) + ", round " + std::to_string(round) + (closure ? ", closure" : ""));
       expect_same_coverage(reusing, fresh);
+      if (closure) {
+        ASSERT_EQ(reusing.closure_weights().size(), P.size());
+        EXPECT_EQ(std::memcmp(reusing.closure_weights().data(), fresh.closure_weights().data(), P.size() * sizeof(double)), 0);
+        EXPECT_GT(reusing.stats().closure_spheres, P.size() / 3);
+        const auto& A = reusing.coverage();
+        EXPECT_EQ(std::memcmp(A.B.data(), fresh.coverage().B.data(), A.slots * sizeof(double)), 0);
+      }
       EXPECT_EQ(fresh.stats().reused, 0u);
       if (round < 2) {  // the spheres that stayed reuse; those that moved a cell do not
         EXPECT_GT(reusing.stats().reused, P.size() / 4);
