@@ -208,3 +208,70 @@ TEST(CoverageSnap, SnappedFieldIsTheExactOneShiftedByAtMostHalfTheSnap) {
     }
   }
 }
+
+// The same for the drag closure's kernel cubes (since session 24 snapped and reused too): a sphere
+// under the closure puts its volume on the cube of side max(d, 2) cells about its centre; snapped,
+// it is the exact cube at the rounded centre, cell by cell, with the sphere's whole volume, and its
+// centroid moves with the rounding.
+TEST(CoverageSnap, SnappedKernelCubeIsTheExactOneAtTheRoundedCentre) {
+  const lbm::UnitConverter units{1e-3, 1e-4, 1000.0};
+  const int n = 16;
+  const lbm::Geometry geo = box(n, n, n, {false, false, false});
+  lbm::FluidParams fp;
+  const std::vector<lbm::Span> spans = lbm::FluidSolver<double>(geo, fp).fluid_spans();
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> U(-0.5, 0.5);
+  auto field = [&](const coupling::psm::PsmCouplerOf<double>& c, double centroid[3]) {
+    std::vector<double> E(geo.grid().cells(), 0.0);
+    double vol = 0;
+    for (int a = 0; a < 3; ++a) centroid[a] = 0;
+    for (const auto& k : c.contributions()) {
+      E[k.cell] += k.eps;
+      const auto q = geo.grid().coords(k.cell);
+      vol += k.eps;
+      for (int a = 0; a < 3; ++a) centroid[a] += k.eps * q[a];
+    }
+    for (int a = 0; a < 3; ++a) centroid[a] /= vol;
+    return std::pair{E, vol};
+  };
+  const std::vector<coupling::psm::ClosureSample> sample{{{0.0, 0.0, 0.0}, 1.0, 1.0}};
+  for (const double r : {1.2, 2.0}) {  // the main job's spheres, both under the closure
+    for (const double h : {0.0625, 0.25}) {
+      for (int trial = 0; trial < 10; ++trial) {
+        const double c[3] = {8.5 + U(rng), 8.5 + U(rng), 8.5 + U(rng)}, cr[3] = {h * std::nearbyint(c[0] / h), h * std::nearbyint(c[1] / h), h * std::nearbyint(c[2] / h)};
+        coupling::psm::PsmParams exact_p;
+        exact_p.drag.model = coupling::psm::DragModel::di_felice;
+        coupling::psm::PsmParams snap_p = exact_p;
+        snap_p.snap = h;
+        auto one = [&](const double* x) {
+          auto d = dem_system(2500.0, {0, 0, 0});
+          d->add_particle({at(units, x[0], x[1], x[2]), units.length_to_si(r), 0, false, {0, 0, 0}, {0, 0, 0}});
+          return d;
+        };
+        auto dem = one(c), dem_r = one(cr);
+        coupling::psm::PsmCouplerOf<double> snapped(geo, spans, units, snap_p), at_rounded(geo, spans, units, exact_p),
+            exact(geo, spans, units, exact_p);
+        snapped.build(dem->particles(), &sample);
+        at_rounded.build(dem_r->particles(), &sample);
+        exact.build(dem->particles(), &sample);
+        ASSERT_EQ(snapped.stats().closure_spheres, 1u);
+        double gs[3], gr[3], ge[3];
+        const auto [Es, vs] = field(snapped, gs);
+        const auto [Er, vr] = field(at_rounded, gr);
+        const auto [Ee, ve] = field(exact, ge);
+        for (std::size_t k = 0; k < Es.size(); ++k) ASSERT_NEAR(Es[k], Er[k], 1e-12) << "cell " << k << ", r = " << r << ", h = " << h;
+        EXPECT_NEAR(vs, 4.0 / 3.0 * pi * r * r * r, 1e-9) << "the sphere's volume, whole";
+        // the cube's discrete centroid (cell centres weighted by the overlaps) moves with its centre
+        // at a rate between floor(L)/L and ceil(L)/L (the cells the cube's two faces lie in): exactly
+        // at an integer side, 0.83-1.25 for the 2.4-cell cube
+        const double L = std::max(2.0 * r, 2.0);
+        for (int a = 0; a < 3; ++a) {
+          const double moved = cr[a] - c[a], got = gs[a] - ge[a];
+          EXPECT_GE(got * (moved >= 0 ? 1 : -1), std::floor(L) / L * std::abs(moved) - 1e-9) << "axis " << a << ", r = " << r << ", h = " << h;
+          EXPECT_LE(got * (moved >= 0 ? 1 : -1), std::ceil(L) / L * std::abs(moved) + 1e-9) << "axis " << a << ", r = " << r << ", h = " << h;
+          EXPECT_LE(std::abs(cr[a] - c[a]), 0.5 * h + 1e-12);
+        }
+      }
+    }
+  }
+}
