@@ -132,8 +132,7 @@ void PsmCouplerOf<S>::build(const dem::Particles& p, const std::vector<ClosureSa
         hi[a] = int(std::ceil(cx[a] + r + 0.5)) - 1;
         if (!periodic_[a]) { lo[a] = std::max(lo[a], 1); hi[a] = std::min(hi[a], n[a]); }
       }
-      const dem::Vec3 v = p.v[i], w = p.omega[i];
-      // one overlap: the contribution, with the solid velocity of the particle's present motion
+      // one overlap: the contribution (its solid velocity is formed where it is read: solid_velocity)
       auto push = [&](std::size_t cell, std::size_t row, double eps, const dem::Vec3& rr) {
         Contribution c;
         c.cell = cell;
@@ -141,10 +140,6 @@ void PsmCouplerOf<S>::build(const dem::Particles& p, const std::vector<ClosureSa
         c.slot = -1;
         c.eps = eps;
         c.r[0] = rr.x; c.r[1] = rr.y; c.r[2] = rr.z;
-        const dem::Vec3 us = v + dem::cross(w, rr);
-        c.us[0] = units_.velocity_to_lattice(us.x);
-        c.us[1] = units_.velocity_to_lattice(us.y);
-        c.us[2] = units_.velocity_to_lattice(us.z);
         L.push_back(c);
         // the cell is covered and its row holds a covered cell (the same values may be stored by
         // several threads)
@@ -389,13 +384,14 @@ void PsmCouplerOf<S>::build(const dem::Particles& p, const std::vector<ClosureSa
       e += c.eps;
       const double we = kp ? kp[c.particle] * c.eps : c.eps;  // B_s = k eps_s (1: B = E)
       b += we;
-      for (int a = 0; a < 3; ++a) eu[a] += we * c.us[a];
-      euu[0] += we * c.us[0] * c.us[0];
-      euu[1] += we * c.us[1] * c.us[1];
-      euu[2] += we * c.us[2] * c.us[2];
-      euu[3] += we * c.us[0] * c.us[1];
-      euu[4] += we * c.us[0] * c.us[2];
-      euu[5] += we * c.us[1] * c.us[2];
+      const auto us = solid_velocity(p, c);
+      for (int a = 0; a < 3; ++a) eu[a] += we * us[a];
+      euu[0] += we * us[0] * us[0];
+      euu[1] += we * us[1] * us[1];
+      euu[2] += we * us[2] * us[2];
+      euu[3] += we * us[0] * us[1];
+      euu[4] += we * us[0] * us[2];
+      euu[5] += we * us[1] * us[2];
     }
     cov_.E[s] = S(std::min(e, 1.0));
     if (cov_.weighted) cov_.B[s] = S(std::min(b, 1.0));

@@ -81,7 +81,8 @@ struct Contribution {
   std::int32_t slot;     // covered slot of the cell
   double eps;            // fraction of the cell covered by this particle (after the cap)
   double r[3];           // cell centre - particle centre, SI (unwrapped)
-  double us[3];          // solid velocity at the cell centre, lattice units
+  // (the solid velocity at the cell centre is not stored: PsmCouplerOf::solid_velocity forms it
+  // from the particle's v and omega, 24 of 72 bytes a contribution less to write and read)
 };
 
 // One overlap of a sphere as the coverage snap keeps it between builds (PsmParams::snap).
@@ -130,6 +131,13 @@ class PsmCouplerOf {
   // The same, uniform fluid density (rho_f = rho_ref).
   void forces(const dem::Particles& p, std::vector<dem::Vec3>& force, std::vector<dem::Vec3>& torque) const {
     forces(p, [](std::size_t) { return 1.0; }, force, torque);
+  }
+
+  // The solid velocity at a contribution's cell centre, lattice units: v + omega x r of its particle
+  // (p: the particles of the last build, unchanged since).
+  std::array<double, 3> solid_velocity(const dem::Particles& p, const Contribution& c) const {
+    const dem::Vec3 us = p.v[c.particle] + dem::cross(p.omega[c.particle], dem::Vec3{c.r[0], c.r[1], c.r[2]});
+    return {units_.velocity_to_lattice(us.x), units_.velocity_to_lattice(us.y), units_.velocity_to_lattice(us.z)};
   }
 
   // Lattice index of a position (SI), and SI centre of a cell (interior coordinates).
@@ -205,9 +213,10 @@ void PsmCouplerOf<S>::forces(const dem::Particles& p, DensityFn&& rho_f, std::ve
       const std::size_t sl = std::size_t(c.slot);
       const double w = c.eps * rho_f(c.cell) * fscale;
       const double qs = double(q[sl]);
-      const dem::Vec3 f{w * (kw * (double(m[0][sl]) - qs * c.us[0]) - kb * qs * g[0]),
-                        w * (kw * (double(m[1][sl]) - qs * c.us[1]) - kb * qs * g[1]),
-                        w * (kw * (double(m[2][sl]) - qs * c.us[2]) - kb * qs * g[2])};
+      const auto us = solid_velocity(p, c);
+      const dem::Vec3 f{w * (kw * (double(m[0][sl]) - qs * us[0]) - kb * qs * g[0]),
+                        w * (kw * (double(m[1][sl]) - qs * us[1]) - kb * qs * g[1]),
+                        w * (kw * (double(m[2][sl]) - qs * us[2]) - kb * qs * g[2])};
       F += f;
       Tq += dem::cross(dem::Vec3{c.r[0], c.r[1], c.r[2]}, f);
     }

@@ -29,7 +29,6 @@ void expect_same_coverage(const coupling::psm::PsmCouplerOf<S>& a, const couplin
     ASSERT_EQ(ca[k].slot, cb[k].slot) << "contribution " << k;
     ASSERT_EQ(std::memcmp(&ca[k].eps, &cb[k].eps, sizeof(double)), 0) << "contribution " << k;
     ASSERT_EQ(std::memcmp(ca[k].r, cb[k].r, sizeof ca[k].r), 0) << "contribution " << k;
-    ASSERT_EQ(std::memcmp(ca[k].us, cb[k].us, sizeof ca[k].us), 0) << "contribution " << k;
   }
   const auto& A = a.coverage();
   const auto& B = b.coverage();

@@ -57,7 +57,8 @@ struct SharedCells {
     euu.assign(slots, {0, 0, 0, 0, 0, 0});
     count.assign(slots, 0);
     for (const auto& c : coupler->contributions()) {
-      const double* u = c.us;
+      const auto us = coupler->solid_velocity(dem->particles(), c);
+      const double* u = us.data();
       const double uu[6] = {u[0] * u[0], u[1] * u[1], u[2] * u[2], u[0] * u[1], u[0] * u[2], u[1] * u[2]};
       for (int a = 0; a < 6; ++a) euu[c.slot][a] += c.eps * uu[a];
       ++count[c.slot];

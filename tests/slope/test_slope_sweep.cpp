@@ -129,25 +129,27 @@ TEST(SlopeSweep, ARealisationAWatchdogStopsIsLeftOutAndNamed) {
 }
 
 // The trend miniature (issue 20, item 5; the long form is test_slope_trends, outside CTest): cases 2
-// and 6 of the default scene, coarse grained x4 at dx 2 cm, 0.9 s, three packings each. The paper's
+// and 6 of the default scene, coarse grained x4 at dx 2 cm, 0.9 s, four packings each. The paper's
 // central finding is that more fines make the mixture more mobile (seed, Sec. 3.2). Case 6's liquid
 // front must reach the gauge (0.2 m upstream of the barrier) and the barrier earlier than case 2's,
 // by more than 3 standard errors of the difference of the means and by more than one cell's crossing
 // time (dx / front velocity: an arrival time is read from a front that moves cell by cell). Measured
-// (seeds 1-3 / 4-6): gauge 0.639 +- 0.003 against 0.592 +- 0.003 s (10 SE) / 0.646 against 0.589
-// (11 SE); barrier 0.706 +- 0.007 against 0.645 +- 0.006 (7 SE) / 10 SE. With `--fines off` the
-// same trend holds (0.628 against 0.589 s at the gauge): it comes from the mixture's composition and
-// its breakage, not from the fines' lever on the liquid (docs/slope_impact.md, "Mobility").
+// on the scene's u_lb 0.12 (session 24): gauge 0.6435 +- 0.0083 against 0.5876 +- 0.0015 s (6.6 SE),
+// barrier 0.7046 +- 0.0065 against 0.6409 +- 0.0013 s (9.5 SE); with three packings the gauge's
+// lead was 5.0 SE, too close to the bar for the scatter of a three-sample standard error. At u_lb
+// 0.08, three packings: 9.9 / 6.7 SE. With `--fines off` the same trend holds (0.628 against 0.589 s
+// at the gauge, u_lb 0.08): it comes from the mixture's composition and its breakage, not from the
+// fines' lever on the liquid (docs/slope_impact.md, "Mobility").
 TEST(SlopeSweep, TrendMiniatureMoreFinesReachTheGaugeAndTheBarrierEarlier) {
   const fs::path dir = scene_dir("trend");
   const fs::path out = dir / "out";
   const double dx = 0.02;
   const std::string args = "--scene " + (dir / "scene.toml").string() +
-                           " --sweep --cases 2,6 --realisations 3 --grain-scale 4 --dx 0.02 --end 0.9 --no-frames --no-plots "
+                           " --sweep --cases 2,6 --realisations 4 --grain-scale 4 --dx 0.02 --end 0.9 --no-frames --no-plots "
                            "--out " + out.string();
   ASSERT_EQ(run(args, dir / "log"), 0) << slurp(dir / "log");
   const Csv each = read_csv(out / "sweep_realisations.csv");
-  ASSERT_EQ(each.rows.size(), 6u);
+  ASSERT_EQ(each.rows.size(), 8u);
   auto stats = [&](double case_id, const std::string& f) {  // mean and standard error over the case's rows
     std::vector<double> v;
     for (std::size_t r = 0; r < each.rows.size(); ++r)
