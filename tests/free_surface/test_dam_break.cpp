@@ -216,6 +216,43 @@ TEST(DamBreak, FreeSlipBedRemovesMostOfTheCoarseLag) {
   }
 }
 
+// Ritter (1892): a dam of depth h0 breaking onto a dry, frictionless bed sends its front out at
+// 2 sqrt(g h0) in the shallow-water (hydrostatic, inviscid) limit, dZ/dT = 2 in Martin & Moyce's
+// units for any n. The engine's front on a free-slip bed (water, LES; a tank 12 a long so that the
+// front runs free until T = 6) over T in [5, 6]: below Ritter, since the front of a full
+// (non-hydrostatic) flow is still accelerating there and the lattice's tip is a cell thick and
+// fills before it advances (docs/free_surface_front_diagnosis.md); rising with resolution.
+// Measured (session 24): 0.68, 0.80, 0.85 of Ritter at a/dx 16, 32, 64 (deficit 0.32, 0.20, 0.15;
+// 64 is not run here). Bounds: at most Ritter, the resolution's order kept (16 below 32), and the
+// deficit at 32 within 0.28 (the measured 0.20 and the step to 16, 0.12, as margin: the coarse run
+// would fail it).
+TEST(DamBreak, FrontOnAFreeSlipBedApproachesRitterWithResolution) {
+  std::vector<double> v;
+  for (const int n : {16, 32}) {
+    DamBreakSetup s = case_at(n);
+    s.span_cells = 2;
+    s.length = 12 * s.a;
+    s.end_T = 6.05;
+    s.free_slip_bed = true;
+    const auto r = run_dam_break(s);
+    const auto c = front_curve(r);
+    auto Z = [&](double T) {
+      for (std::size_t k = 1; k < c.size(); ++k)
+        if (c[k][0] >= T) return c[k - 1][1] + (c[k][1] - c[k - 1][1]) * (T - c[k - 1][0]) / (c[k][0] - c[k - 1][0]);
+      ADD_FAILURE() << "the run ends before T = " << T;
+      return 0.0;
+    };
+    v.push_back((Z(6.0) - Z(5.0)) / 2.0);  // over Ritter's dZ/dT = 2
+    std::printf("[Ritter] a/dx = %d: front speed over T in [5, 6] = %.3f of 2 sqrt(g h0) (Z(6) = %.3f)\n", n, v.back(), Z(6.0));
+    EXPECT_LT(Z(6.0), 11.0) << "the front must run free of the far wall";
+    EXPECT_LT(v.back(), 1.0) << "faster than Ritter's inviscid front";
+    EXPECT_LT(r.max_mass_drift, 1e-12);
+    EXPECT_EQ(r.max_liquid_touching_gas, 0u);
+  }
+  EXPECT_LT(v[0], v[1]) << "the front must approach Ritter's with resolution";
+  EXPECT_GT(v[1], 1.0 - 0.28);
+}
+
 // Level gauges ([[probe]] kind "level", issue 25 item 3): a gauge inside the column reads its height
 // n^2 a at the release; a gauge at x = 2a starts dry and wets as the surge front passes it. The
 // front Z is where the bed cell's fill crosses 1/2; the gauge sums fill over its column, so it
