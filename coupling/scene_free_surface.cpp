@@ -16,6 +16,7 @@ FreeSurfaceOptions parse_free_surface(const Table& t) {
   o.isolated_liquid_neighbours = int(t.integer_or("isolated_liquid_neighbours", 0, 0, 4));
   o.interface_max_speed = t.number_or("interface_max_speed", 0.0, {.min = 0.0, .max = 1e3}, "m/s");
   o.surface_at_fill = t.choice_or("pressure_datum", "surface", {"surface", "cell_face"}) == "surface";
+  o.stress_at_surface = t.choice_or("stress_condition", "link_midpoint", {"link_midpoint", "surface"}) == "surface";
   o.free_slip_bed = t.choice_or("bed", "no_slip", {"no_slip", "free_slip"}) == "free_slip";
   t.finish();
   return o;
@@ -89,6 +90,7 @@ DamBreakScene parse_dam_break_scene(const SceneReader& reader, const std::string
     s.isolated_liquid_neighbours = o.isolated_liquid_neighbours;
     s.interface_max_speed = o.interface_max_speed;
     s.surface_at_fill = o.surface_at_fill;
+    s.stress_at_surface = o.stress_at_surface;
     s.free_slip_bed = o.free_slip_bed;
   }
   auto resolve = [&](const std::string& p) {

@@ -17,13 +17,15 @@ struct FreeSurfaceOptions {
   int isolated_liquid_neighbours = 0;
   double interface_max_speed = 0.0;  // m/s; 0: none (lbm::FreeSurfaceParams::interface_speed_limit)
   bool surface_at_fill = true;
+  bool stress_at_surface = false;  // stress_condition = "surface" (lbm::FreeSurfaceParams::stress_at_surface)
   bool free_slip_bed = false;  // bed = "free_slip" (lbm::FreeSurfaceParams::free_slip_bed)
 };
 
 // The [free_surface] table: reconstruction = "gas_links" | "gas_and_normal", hysteresis in [0, 0.1],
 // isolated_fill in [0, 1], isolated_liquid_neighbours in 0..4, interface_max_speed >= 0 m/s (0: none),
 // pressure_datum = "surface" | "cell_face" (lbm::FreeSurfaceParams::
-// surface_at_fill), bed = "no_slip" | "free_slip" (lbm::FreeSurfaceParams::free_slip_bed). Calls
+// surface_at_fill), stress_condition = "link_midpoint" | "surface" (lbm::FreeSurfaceParams::
+// stress_at_surface), bed = "no_slip" | "free_slip" (lbm::FreeSurfaceParams::free_slip_bed). Calls
 // finish() on the table.
 FreeSurfaceOptions parse_free_surface(const Table& t);
 

@@ -289,6 +289,7 @@ Simulation::Simulation(const scene::Scene& s) : scene_(s) {
     fp.isolated_liquid_neighbours = s.free_surface.isolated_liquid_neighbours;
     fp.interface_speed_limit = units_->velocity_to_lattice(s.free_surface.interface_max_speed);
     fp.surface_at_fill = s.free_surface.surface_at_fill;
+    fp.stress_at_surface = s.free_surface.stress_at_surface;
     fp.free_slip_bed = s.free_surface.free_slip_bed;
     if (s.parallel.always) fp.parallel = lbm::ParallelThresholds::always();
     FreeSurfaceRunSpec spec;

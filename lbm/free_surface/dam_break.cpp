@@ -139,6 +139,7 @@ DamBreakResult run_impl(const DamBreakSetup& s, const UnitConverter& uc, const S
   p.isolated_liquid_neighbours = s.isolated_liquid_neighbours;
   p.interface_speed_limit = uc.velocity_to_lattice(s.interface_max_speed);
   p.surface_at_fill = s.surface_at_fill;
+  p.stress_at_surface = s.stress_at_surface;
   p.free_slip_bed = s.free_slip_bed;
   // Walls: back x_min (0), far x_max (1), bed z_min (2), lid z_max (3); periodic span.
   Geometry geo(Grid(nx, ny, nz), {false, true, false}, {0, 1, 2, 2, 2, 3});

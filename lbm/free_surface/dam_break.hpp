@@ -65,6 +65,7 @@ struct DamBreakSetup {
   int isolated_liquid_neighbours = 0;  // FreeSurfaceParams::isolated_liquid_neighbours
   double interface_max_speed = 0.0;    // m/s; FreeSurfaceParams::interface_speed_limit (0: none)
   bool surface_at_fill = true;  // FreeSurfaceParams::surface_at_fill
+  bool stress_at_surface = false;  // FreeSurfaceParams::stress_at_surface
   bool free_slip_bed = false;   // FreeSurfaceParams::free_slip_bed
   bool single_precision = false;
   // Frames: every frame_dT in T (0: none), passed to the frame callback.

@@ -85,6 +85,7 @@
 #include "lbm/forcing.hpp"
 #include "lbm/free_surface/cell_flags.hpp"
 #include "lbm/free_surface/interface_run_simd.hpp"
+#include "lbm/free_surface/surface_stress.hpp"
 #include "lbm/free_surface/liquid_run_simd.hpp"
 #include "lbm/geometry.hpp"
 #include "lbm/parallel_thresholds.hpp"
@@ -127,6 +128,11 @@ struct FreeSurfaceParams {
   // face of the interface cell, i.e. (1 - eps) cells above the surface: the hydrostatic pressure
   // under a layer is then too high by rho g (1 - eps) dx, first order in dx (tests/free_surface/test_rest.cpp).
   bool surface_at_fill = true;
+  // Where the stress-free condition acts (1b): false: at the link midpoint (Koerner 2005), the gas
+  // face of the interface cell whatever its fill; true: at the surface x + n (eps - 1/2) along each
+  // gas link, by interpolated anti-bounce-back (lbm/free_surface/surface_stress.hpp), the gas
+  // density taken at that point of the link. Interface cells then take the kernel's general path.
+  bool stress_at_surface = false;
   // The bed (the z_min face) reflects specularly instead of bouncing back: no tangential stress
   // (free slip; the dam break's bed, docs/free_surface_front_diagnosis.md). The bed row's cells then
   // take the kernel's general path; the bed's wall force keeps only its normal component.
@@ -613,6 +619,7 @@ void FreeSurfaceSolver<T, Relax>::kernel(const Col& col) {
   const std::size_t nspans = spans_.size();
   const bool use_normal = p_.reconstruction == fs::Reconstruction::gas_and_normal;
   const bool datum = p_.surface_at_fill && (p_.gravity[0] != 0.0 || p_.gravity[1] != 0.0 || p_.gravity[2] != 0.0);
+  const bool surf = p_.stress_at_surface;
   const T grav[3] = {T(p_.gravity[0]), T(p_.gravity[1]), T(p_.gravity[2])};
   // gas density at the midpoint of link i of a cell whose surface lies at x_s along its unit
   // normal n: rho_G (1 + 3 g.(x - x_s)) + rho_G (1 - 1.5 c_i.g_n), g_n = (g.n) n (without the datum:
@@ -772,7 +779,7 @@ void FreeSurfaceSolver<T, Relax>::kernel(const Col& col) {
           }
           if (done) continue;
           if constexpr (std::is_same_v<T, double>) {
-            if (k1 == k) {
+            if (k1 == k && !surf) {
               while (k1 < len && flags[base + k1] == fs::kInterface) ++k1;
               const std::size_t run = k1 - k;
               if (run >= kInterfaceRun) {
@@ -782,7 +789,7 @@ void FreeSurfaceSolver<T, Relax>::kernel(const Col& col) {
                 continue;
               }
             }
-            if (k1 == k) {  // interface cells covered by particles, consecutive slots: the same with the solid term
+            if (k1 == k && !surf) {  // interface cells covered by particles, consecutive slots: the same with the solid term
               while (k1 < len && flags[base + k1] == (fs::kInterface | fs::kSolid)) ++k1;
               const std::size_t run = k1 - k;
               if (run >= kInterfaceRun && slot_[base + k + run - 1] - slot_[base + k] == run - 1) {
@@ -824,7 +831,7 @@ void FreeSurfaceSolver<T, Relax>::kernel(const Col& col) {
           const T usq = T(1.5) * (uo[0] * uo[0] + uo[1] * uo[1] + uo[2] * uo[2]);
           const bool normal_rule = use_normal && !self_liquid;
           double nrm[3] = {0.0, 0.0, 0.0};
-          if (normal_rule || (datum && !self_liquid)) normal(cell, nrm);
+          if (normal_rule || ((datum || surf) && !self_liquid)) normal(cell, nrm);
           const double ex = fill[cell];
           // hydrostatic gas density at link midpoints: rho_G (1 + 3 g.(-c_i/2 - n (eps - 1/2)))
           double gs = 0.0;  // rho_G 3 g.(x - x_s)
@@ -832,9 +839,9 @@ void FreeSurfaceSolver<T, Relax>::kernel(const Col& col) {
           // uniform along the surface, so the liquid's pressure gradient there is rho g_n; with the
           // whole g a sheet on an incline would feel a spurious pressure gradient along the slope)
           double gl[3] = {p_.gravity[0], p_.gravity[1], p_.gravity[2]};
+          const double nn = self_liquid ? 0.0 : std::sqrt(nrm[0] * nrm[0] + nrm[1] * nrm[1] + nrm[2] * nrm[2]);
+          const double e = std::clamp(ex, 0.0, 1.0) - 0.5;
           if (datum && !self_liquid) {
-            const double nn = std::sqrt(nrm[0] * nrm[0] + nrm[1] * nrm[1] + nrm[2] * nrm[2]);
-            const double e = std::clamp(ex, 0.0, 1.0) - 0.5;
             if (nn > 1e-9) {
               double gn = 0.0;
               for (int d = 0; d < 3; ++d) gs -= 3.0 * p_.rho_gas * p_.gravity[d] * nrm[d] / nn * e;
@@ -868,7 +875,20 @@ void FreeSurfaceSolver<T, Relax>::kernel(const Col& col) {
                 }
               }
             } else if (fn & fs::kGas) {
-              s[i] = reconstruct();  // only interface cells touch gas
+              if (surf && nn > 1e-9) {
+                // the condition at the surface, q link lengths towards the gas (surface_stress.hpp);
+                // the gas density there: rho_G (1 + 3 g.(x - q c_i - x_s)), g_n along the link
+                // (q < 1/2 needs a liquid node behind x, else the midpoint: surface_stress.hpp)
+                const std::size_t behind = cell + off[i];
+                double q = fs::surface_link_distance(e, -(c[i][0] * nrm[0] + c[i][1] * nrm[1] + c[i][2] * nrm[2]) / nn);
+                if (q < 0.5 && !(flags[behind] & fs::kLiquid)) q = 0.5;
+                const T cu = T(c[i][0]) * uo[0] + T(c[i][1]) * uo[1] + T(c[i][2]) * uo[2];
+                const T rg = T(datum ? gs + p_.rho_gas * (1.0 - 3.0 * q * (c[i][0] * gl[0] + c[i][1] * gl[1] + c[i][2] * gl[2])) : p_.rho_gas);
+                const T D = T(w[i]) * (rg * (T(1) + T(4.5) * cu * cu - usq) - T(1));
+                s[i] = fs::surface_link_population<T>(T(q), fo, q < 0.5 ? in[opp[i]][behind] : T(0), in[i][cell], D);
+              } else {
+                s[i] = reconstruct();  // only interface cells touch gas
+              }
             } else {
               const T fin = in[i][nb];
               const double wgt = (self_liquid || (fn & fs::kLiquid)) ? 1.0 : 0.5 * (ex + fill[nb]);

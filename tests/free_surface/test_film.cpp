@@ -40,7 +40,7 @@ struct FilmResult {
 
 // Top cell at fill `top` over H - 1 full cells (H cells holding liquid); u_s of the Nusselt film
 // at 0.02 (lattice), run for 6 viscous times h^2 / nu + 2000 steps.
-FilmResult run_film(int H, double top) {
+FilmResult run_film(int H, double top, bool stress_at_surface = false) {
   const int threads = omp_get_max_threads();
   omp_set_num_threads(1);
   const double tau = 0.8, nu = (tau - 0.5) / 3.0, theta = std::atan(0.2);
@@ -49,6 +49,7 @@ FilmResult run_film(int H, double top) {
   FreeSurfaceParams p;
   p.model = CollisionModel::trt;
   p.tau = tau;
+  p.stress_at_surface = stress_at_surface;
   p.gravity = {G, 0.0, -G / std::tan(theta)};
   const int nz = H + 4;
   FreeSurfaceSolver<double> s(Geometry(Grid(2, 2, nz), {true, true, false}, {0, 0, 0, 0, 1, 2}), p);
@@ -102,7 +103,8 @@ FilmResult run_film(int H, double top) {
 // for that reason). So the bounds are first-order ones with the surface off by at most
 // delta = (1 - fill) + 0.1 cell: each depth within delta, and the surface velocity, which goes as
 // h^2, within 2 delta / h. The errors must fall with each doubling by at least 1.6 (first order: 2;
-// measured 2.05-2.83). The defect is stated by DISABLED_HalfFullTopCellFlowsAtItsVolumeDepth.
+// measured 2.05-2.83). The fix, the stress condition at the surface, is tested by
+// StressAtTheSurfaceFlowsAtTheVolumeDepthWhateverTheTopFill.
 TEST(NusseltFilm, DepthAndSurfaceVelocityErrorsFallWithTheFilmsResolution) {
   for (double top : {1.0, 0.5}) {
     const double delta = (1.0 - top) + 0.1;
@@ -130,13 +132,31 @@ TEST(NusseltFilm, DepthAndSurfaceVelocityErrorsFallWithTheFilmsResolution) {
   }
 }
 
-// The defect, stated: a film whose top cell is half full should flow at its volume depth (as a
-// full one does, to 0.05 cell); it flows 0.54 cell deeper. Needs the stress condition at the
-// surface's position in the cell (Bogner et al. 2015; docs/free_surface_front_diagnosis.md).
-TEST(NusseltFilm, DISABLED_HalfFullTopCellFlowsAtItsVolumeDepth) {
-  for (int H : {4, 8, 16}) {
-    const FilmResult r = run_film(H, 0.5);
-    EXPECT_NEAR(r.h_profile, r.h_volume, 0.1) << "H " << H;
-    EXPECT_NEAR(r.h_flux, r.h_volume, 0.1) << "H " << H;
+// With the stress condition at the surface (FreeSurfaceParams::stress_at_surface, interpolated
+// anti-bounce-back, lbm/free_surface/surface_stress.hpp) a film whose top cell is 1, 3/4 or 1/2 full
+// flows at its volume depth, to 0.1 cell by its flux and by its profile, and its surface velocity
+// error falls with each doubling. Measured (session 25), flux / profile depth error in cells and
+// surface velocity at 4 / 8 / 16 cells:
+//   fill 1:    -0.017..-0.025 / -0.023..-0.031, u_s -2.3 / -1.2 / -0.61%
+//   fill 3/4:  -0.043..-0.051 / -0.078..-0.084, u_s -5.3 / -2.6 / -1.3%
+//   fill 1/2:  +0.028..+0.020 / +0.064..+0.057, u_s +2.3 / +1.1 / +0.51% (Koerner: +0.25 / +0.54, +32 / +14 / +6.8%)
+// Below half full the node lies in the gas above the surface, where the interpolation cannot reach
+// (q is clamped to 0: the condition at the node); fill 1/4 measured +0.14 / +0.31 cell, u_s +19 /
+// +8.2 / +3.8% (Koerner: +0.28 / +0.57 at 8 cells, session 23), the bound there is 0.4 cell.
+TEST(NusseltFilm, StressAtTheSurfaceFlowsAtTheVolumeDepthWhateverTheTopFill) {
+  for (double top : {1.0, 0.75, 0.5, 0.25}) {
+    const double bound = top >= 0.5 ? 0.1 : 0.4;
+    std::vector<double> eu;
+    for (int H : {4, 8, 16}) {
+      const FilmResult r = run_film(H, top, true);
+      std::printf("[film, stress at the surface, H=%d top fill %.2f] volume depth %.4f, flux depth %+.4f cell, profile depth %+.4f cell, "
+                  "surface u %+.3f%% of Nusselt\n",
+                  H, top, r.h_volume, r.h_flux - r.h_volume, r.h_profile - r.h_volume, 100.0 * (r.u_surface / r.u_nusselt - 1.0));
+      EXPECT_NEAR(r.h_flux, r.h_volume, bound) << "H " << H << " top " << top;
+      EXPECT_NEAR(r.h_profile, r.h_volume, bound) << "H " << H << " top " << top;
+      eu.push_back(std::fabs(r.u_surface / r.u_nusselt - 1.0));
+    }
+    for (std::size_t k = 0; k + 1 < eu.size(); ++k) EXPECT_GT(eu[k], 1.6 * eu[k + 1]) << "surface velocity, top " << top;
   }
 }
+

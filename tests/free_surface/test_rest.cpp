@@ -90,13 +90,14 @@ namespace {
 struct Layer {
   double h, bed_datum_offset, side_force_ratio;
 };
-Layer settle_layer(double h0, bool surface_at_fill) {
+Layer settle_layer(double h0, bool surface_at_fill, bool stress_at_surface = false) {
   const int nx = 8, ny = 4, nz = 30;
   const double g = 2e-5;
   FreeSurfaceParams p;
   p.tau = 0.8;
   p.gravity = {0.0, 0.0, -g};
   p.surface_at_fill = surface_at_fill;
+  p.stress_at_surface = stress_at_surface;
   FreeSurfaceSolver<double> s(Geometry(Grid(nx, ny, nz), {false, true, false}, {0, 1, 2, 2, 2, 3}), p);
   s.initialize([&](int, int, int z, double& fill, double& rho, std::array<double, 3>& u) {
     fill = std::clamp(h0 - (z - 1), 0.0, 1.0);
@@ -173,5 +174,19 @@ TEST(FreeSurfaceRest, FreeSlipBedLetsALayerSlideAsAPlug) {
     } else {
       EXPECT_LT(bed_row, 0.8 * plug) << "the no-slip bed holds its row back";
     }
+  }
+}
+
+// The stress condition at the surface (FreeSurfaceParams::stress_at_surface) keeps a resting layer
+// hydrostatic with the datum at its surface: its gas density is taken where the condition acts, on
+// the surface, instead of at the link midpoint. Measured (session 25): datum offsets -0.049 ..
+// 0.000 cell (the largest on the layers 2.2 and 2.5 cells deep; the midpoint rule with the datum:
+// under 0.01; the cell-face datum: 0.1-0.9), side-wall loads 0.980-1.001 of rho g h^2 / 2.
+TEST(FreeSurfaceRest, StressAtTheSurfaceKeepsTheLayerHydrostatic) {
+  for (double h0 : {2.2, 2.5, 2.8, 10.1, 10.3, 10.5, 10.7, 10.9}) {
+    const Layer l = settle_layer(h0, true, true);
+    std::printf("[rest, stress at the surface] h %.3f datum offset %+.4f side ratio %.4f\n", l.h, l.bed_datum_offset, l.side_force_ratio);
+    EXPECT_LT(std::fabs(l.bed_datum_offset), 0.06) << "h " << l.h;
+    EXPECT_NEAR(l.side_force_ratio, 1.0, 0.05) << "h " << l.h;
   }
 }

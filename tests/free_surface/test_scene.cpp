@@ -45,6 +45,10 @@ TEST(DamBreakScene, MinimalSceneTakesDefaults) {
   EXPECT_EQ(scene::parse_dam_break_scene(scene::SceneReader::from_string(kMinimal, "t.toml"), DEBRIS_SOURCE_DIR).setup.interface_max_speed, 0.0);
   EXPECT_EQ(scene::parse_dam_break_scene(scene::SceneReader::from_string(kMinimal + "[free_surface]\ninterface_max_speed = 15.0\n", "t.toml"),
                                          DEBRIS_SOURCE_DIR).setup.interface_max_speed, 15.0);
+  // the stress condition: at the link midpoint by default, at the surface on request
+  EXPECT_FALSE(scene::parse_dam_break_scene(scene::SceneReader::from_string(kMinimal, "t.toml"), DEBRIS_SOURCE_DIR).setup.stress_at_surface);
+  EXPECT_TRUE(scene::parse_dam_break_scene(scene::SceneReader::from_string(kMinimal + "[free_surface]\nstress_condition = \"surface\"\n", "t.toml"),
+                                           DEBRIS_SOURCE_DIR).setup.stress_at_surface);
 }
 
 TEST(DamBreakScene, BadInputsNameTheKey) {
@@ -53,6 +57,7 @@ TEST(DamBreakScene, BadInputsNameTheKey) {
   EXPECT_NE(error_of(kMinimal + "[free_surface]\npressure_datum = \"face\"\n").find("free_surface.pressure_datum"), std::string::npos);
   EXPECT_NE(error_of(kMinimal + "[free_surface]\nkappa = 0.001\n").find("kappa"), std::string::npos);
   EXPECT_NE(error_of(kMinimal + "[free_surface]\nbed = \"rough\"\n").find("free_surface.bed"), std::string::npos);
+  EXPECT_NE(error_of(kMinimal + "[free_surface]\nstress_condition = \"fill\"\n").find("free_surface.stress_condition"), std::string::npos);
   EXPECT_NE(error_of(kMinimal + "[free_surface]\nisolated_liquid_neighbours = 5\n").find("free_surface.isolated_liquid_neighbours"),
             std::string::npos);
   EXPECT_NE(error_of(kMinimal + "[free_surface]\nisolated_liquid_neighbours = 0.5\n").find("free_surface.isolated_liquid_neighbours"),
