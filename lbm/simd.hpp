@@ -115,6 +115,12 @@ template <class T, class = std::enable_if_t<std::is_floating_point_v<T>>>
   return c > T(0) ? a : T(0);
 }
 
+// The scalar form of Vec's select: a where c > 0, else b.
+template <class T, class = std::enable_if_t<std::is_floating_point_v<T>>>
+[[gnu::always_inline]] inline T select(T c, T a, T b) {
+  return c > T(0) ? a : b;
+}
+
 inline bool aligned(const void* p, std::size_t to = bytes) { return reinterpret_cast<std::uintptr_t>(p) % to == 0; }
 
 // Formulas written once for a cell (U = T) and for a register of cells (U = Vec<T>): load, sqrt and

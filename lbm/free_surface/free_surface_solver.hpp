@@ -131,7 +131,7 @@ struct FreeSurfaceParams {
   // Where the stress-free condition acts (1b): false: at the link midpoint (Koerner 2005), the gas
   // face of the interface cell whatever its fill; true: at the surface x + n (eps - 1/2) along each
   // gas link, by interpolated anti-bounce-back (lbm/free_surface/surface_stress.hpp), the gas
-  // density taken at that point of the link. Interface cells then take the kernel's general path.
+  // density taken at that point of the link.
   bool stress_at_surface = false;
   // The bed (the z_min face) reflects specularly instead of bouncing back: no tangential stress
   // (free slip; the dam break's bed, docs/free_surface_front_diagnosis.md). The bed row's cells then
@@ -779,21 +779,21 @@ void FreeSurfaceSolver<T, Relax>::kernel(const Col& col) {
           }
           if (done) continue;
           if constexpr (std::is_same_v<T, double>) {
-            if (k1 == k && !surf) {
+            if (k1 == k) {
               while (k1 < len && flags[base + k1] == fs::kInterface) ++k1;
               const std::size_t run = k1 - k;
               if (run >= kInterfaceRun) {
-                const fs::InterfaceInputs iface{flags, fill, mass, rho_p, u_p, axis, p_.rho_gas, p_.gravity.data(), use_normal, datum};
+                const fs::InterfaceInputs iface{flags, fill, mass, rho_p, u_p, axis, p_.rho_gas, p_.gravity.data(), use_normal, datum, surf};
                 for (const std::size_t e = k + run; k < e; k += std::min(W, e - k))
                   fs::interface_register(in, out, off, base + k, int(std::min(W, e - k)), iface, col_t, rates, gravity);
                 continue;
               }
             }
-            if (k1 == k && !surf) {  // interface cells covered by particles, consecutive slots: the same with the solid term
+            if (k1 == k) {  // interface cells covered by particles, consecutive slots: the same with the solid term
               while (k1 < len && flags[base + k1] == (fs::kInterface | fs::kSolid)) ++k1;
               const std::size_t run = k1 - k;
               if (run >= kInterfaceRun && slot_[base + k + run - 1] - slot_[base + k] == run - 1) {
-                const fs::InterfaceInputs iface{flags, fill, mass, rho_p, u_p, axis, p_.rho_gas, p_.gravity.data(), use_normal, datum};
+                const fs::InterfaceInputs iface{flags, fill, mass, rho_p, u_p, axis, p_.rho_gas, p_.gravity.data(), use_normal, datum, surf};
                 for (const std::size_t e = k + run; k < e; k += std::min(W, e - k)) {
                   const fs::CoveredSlots<T> cs{&slots, slot_[base + k]};
                   fs::interface_register<true>(in, out, off, base + k, int(std::min(W, e - k)), iface, col_t, rates, gravity, &cs);
@@ -875,17 +875,16 @@ void FreeSurfaceSolver<T, Relax>::kernel(const Col& col) {
                 }
               }
             } else if (fn & fs::kGas) {
-              if (surf && nn > 1e-9) {
+              if (surf) {
                 // the condition at the surface, q link lengths towards the gas (surface_stress.hpp);
                 // the gas density there: rho_G (1 + 3 g.(x - q c_i - x_s)), g_n along the link
-                // (q < 1/2 needs a liquid node behind x, else the midpoint: surface_stress.hpp)
                 const std::size_t behind = cell + off[i];
-                double q = fs::surface_link_distance(e, -(c[i][0] * nrm[0] + c[i][1] * nrm[1] + c[i][2] * nrm[2]) / nn);
-                if (q < 0.5 && !(flags[behind] & fs::kLiquid)) q = 0.5;
+                const double q = fs::surface_link_distance(e, c[i][0] * nrm[0] + c[i][1] * nrm[1] + c[i][2] * nrm[2], nn,
+                                                           (flags[behind] & fs::kLiquid) ? 1.0 : 0.0);
                 const T cu = T(c[i][0]) * uo[0] + T(c[i][1]) * uo[1] + T(c[i][2]) * uo[2];
                 const T rg = T(datum ? gs + p_.rho_gas * (1.0 - 3.0 * q * (c[i][0] * gl[0] + c[i][1] * gl[1] + c[i][2] * gl[2])) : p_.rho_gas);
                 const T D = T(w[i]) * (rg * (T(1) + T(4.5) * cu * cu - usq) - T(1));
-                s[i] = fs::surface_link_population<T>(T(q), fo, q < 0.5 ? in[opp[i]][behind] : T(0), in[i][cell], D);
+                s[i] = fs::surface_link_population<T>(T(q), fo, in[opp[i]][behind], in[i][cell], D);
               } else {
                 s[i] = reconstruct();  // only interface cells touch gas
               }

@@ -9,7 +9,8 @@
 //        - f_ibar with the cell's velocity of the previous step, for links from gas and, with the
 //        normal rule, links arriving against the normal n = -grad eps; rho_G,i is the gas density at
 //        the link midpoint, extrapolated hydrostatically from the surface inside the cell along its
-//        normal (datum);
+//        normal (datum); with stress_at_surface the links from gas take the condition at the
+//        surface instead (interpolated anti-bounce-back, surface_stress.hpp);
 //   (1c) the cell update with gravity as the body force (lbm/cell_update.hpp), the relaxation
 //        provider in its register form.
 // Only for providers with a register form; the solver takes it for runs of a few cells or more (the
@@ -24,6 +25,7 @@
 #include "lbm/d3q19.hpp"
 #include "lbm/free_surface/cell_flags.hpp"
 #include "lbm/free_surface/liquid_run_simd.hpp"
+#include "lbm/free_surface/surface_stress.hpp"
 #include "lbm/simd.hpp"
 
 namespace lbm::fs {
@@ -39,6 +41,7 @@ struct InterfaceInputs {
   double rho_gas;
   const double* gravity;       // lattice units
   bool normal_rule, datum;
+  bool stress_at_surface;      // gas links by interpolated anti-bounce-back (surface_stress.hpp)
 };
 
 template <bool covered = false, class Col, class Rates, class Force>
@@ -62,9 +65,9 @@ template <bool covered = false, class Col, class Rates, class Force>
   }
   V gs = zero;  // rho_G 3 g.(x - x_s), x_s = x + n/|n| (eps - 1/2)
   V gl[3] = {V(a.gravity[0]), V(a.gravity[1]), V(a.gravity[2])};  // g_n = (g.n) n, or g without a normal
+  const V nn = simd::sqrt(nrm[0] * nrm[0] + nrm[1] * nrm[1] + nrm[2] * nrm[2]);
+  const V e = simd::clamp(ex, zero, one) - V(0.5);
   if (a.datum) {
-    const V nn = simd::sqrt(nrm[0] * nrm[0] + nrm[1] * nrm[1] + nrm[2] * nrm[2]);
-    const V e = simd::clamp(ex, zero, one) - V(0.5);
     const V has = nn - V(1e-9), den = select(has, nn, one);
     V t = zero, gn = zero;
     for (int d = 0; d < 3; ++d) t -= V(3.0 * a.rho_gas * a.gravity[d]) * nrm[d] / den * e;
@@ -85,12 +88,22 @@ template <bool covered = false, class Col, class Rates, class Force>
       const V rg = a.datum ? gs + V(a.rho_gas) * (one - V(1.5) * (V(double(c[i][0])) * gl[0] + V(double(c[i][1])) * gl[1] + V(double(c[i][2])) * gl[2]))
                            : V(a.rho_gas);
       const V rec = V(2 * w[i]) * (rg * (one + V(4.5) * cu * cu - usq) - one) - fo;
+      V rec_gas = rec;  // links from gas: at the surface, q link lengths along -c_i (surface_stress.hpp)
+      if (a.stress_at_surface) {
+        const std::size_t behind = cell + off[i];
+        const V cn = V(double(c[i][0])) * nrm[0] + V(double(c[i][1])) * nrm[1] + V(double(c[i][2])) * nrm[2];
+        const V q = surface_link_distance(e, cn, nn, one - simd::lanes_without<double>(a.flags + behind, kLiquid));
+        const V rq = a.datum ? gs + V(a.rho_gas) * (one - V(3.0) * q * (V(double(c[i][0])) * gl[0] + V(double(c[i][1])) * gl[1] + V(double(c[i][2])) * gl[2]))
+                             : V(a.rho_gas);
+        const V D = V(w[i]) * (rq * (one + V(4.5) * cu * cu - usq) - one);
+        rec_gas = surface_link_population(q, fo, V::load(in[opp[i]] + behind), V::load(in[i] + cell), D);
+      }
       const V wgt = select(from_liquid, one, V(0.5) * (ex + V::load(a.fill + (cell - off[i]))));
       dm += wgt * if_positive(not_wall * not_gas, fin - fo);
       V against = zero;  // c_i.n < 0 under the normal rule
       if (a.normal_rule)
         against = if_positive(-(V(double(c[i][0])) * nrm[0] + V(double(c[i][1])) * nrm[1] + V(double(c[i][2])) * nrm[2]), one);
-      s[i] = select(not_wall, select(not_gas, select(against, rec, fin), rec), fo);
+      s[i] = select(not_wall, select(not_gas, select(against, rec, fin), rec_gas), fo);
     }
   });
   (V::load(a.mass + cell) + dm).store_first(a.mass + cell, n);

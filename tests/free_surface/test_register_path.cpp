@@ -35,11 +35,13 @@ const int nx = 43, ny = 5, nz = 24;  // 43: runs that end inside a register
 
 fs::Reconstruction reconstruction = fs::Reconstruction::gas_links;  // set by a test
 bool surface_datum = true;
+bool stress_at_surface = false;
 
 FreeSurfaceParams params(CollisionModel model) {
   FreeSurfaceParams p;
   p.reconstruction = reconstruction;
   p.surface_at_fill = surface_datum;
+  p.stress_at_surface = stress_at_surface;
   p.model = model;
   p.tau = 0.52;
   p.gravity = {0.0, 0.0, -4e-4};
@@ -124,6 +126,15 @@ TEST(FreeSurfaceRegisterPath, CellFaceDatumEqualsScalarPathDouble) {
   surface_datum = false;
   run_pair<double>(ConstantOmega<double>{1.0 / 0.52}, FieldOmega<double>{omega.data()}, CollisionModel::trt, 400, 1e-12);
   surface_datum = true;
+}
+
+TEST(FreeSurfaceRegisterPath, StressAtTheSurfaceEqualsScalarPathDouble) {
+  // the stress condition at the surface (surface_stress.hpp) on runs of interface cells
+  const int n = box().grid().cells();
+  std::vector<double> omega(n, 1.0 / 0.52);
+  stress_at_surface = true;
+  run_pair<double>(ConstantOmega<double>{1.0 / 0.52}, FieldOmega<double>{omega.data()}, CollisionModel::trt, 400, 1e-12);
+  stress_at_surface = false;
 }
 
 TEST(FreeSurfaceRegisterPath, NormalRuleEqualsScalarPathDouble) {
