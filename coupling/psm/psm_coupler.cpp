@@ -55,6 +55,18 @@ void PsmCouplerOf<S>::build(const dem::Particles& p, const std::vector<ClosureSa
     throw std::invalid_argument("PsmCoupler: the drag closure needs one fluid sample per particle");
   if (prm_.drag.active() && cov_.weighting != lbm::psm::Weighting::solid_fraction)
     throw std::invalid_argument("PsmCoupler: the drag closure needs the weighting B = E (solid_fraction)");
+  // a deposit at rest: every sphere at its snapped centre of the last build, so are its cells,
+  // slots, fractions and caps; only the moments change (the closure's weights, solid velocities)
+  if (prm_.keep_geometry && geometry_valid_ && pstart_.size() == np + 1 && keeps_geometry(p)) {
+    if (prm_.drag.active()) closure_weights_of(p, *closure, liquid_flags, liquid_mask);
+    form_moments(p, false);
+    stats_.reused = np;
+    stats_.geometry_kept = true;
+    stats_.kept_builds = ++kept_builds_;
+    return;
+  }
+  geometry_valid_ = false;
+  stats_.geometry_kept = false;
   const int n[3] = {grid_.nx, grid_.ny, grid_.nz};
   const int sub = prm_.subcells;
   const int nthreads = std::min(int(local_.size()), omp_get_max_threads());
@@ -88,7 +100,8 @@ void PsmCouplerOf<S>::build(const dem::Particles& p, const std::vector<ClosureSa
   std::size_t reused = 0;
   work_.resize(np);
   block_start_.resize(std::size_t(nthreads) + 1);
-#pragma omp parallel num_threads(nthreads) if (par1) reduction(+ : reused)
+  std::size_t unsnapped = 0;  // spheres outside the snap (sub-cell): a build that holds one keeps no geometry
+#pragma omp parallel num_threads(nthreads) if (par1) reduction(+ : reused, unsnapped)
   {
     const int t = omp_get_thread_num(), nt = omp_get_num_threads();
 #pragma omp single
@@ -122,6 +135,7 @@ void PsmCouplerOf<S>::build(const dem::Particles& p, const std::vector<ClosureSa
       // snapped and cached: the overlap spheres and the closure's kernel cubes (not the sub-cell
       // ones, whose trilinear weights are already smooth and cheap)
       const bool snapped = h > 0.0 && (kernel || r > prm_.cic_radius);
+      unsnapped += !snapped;
       if (snapped)
         for (int a = 0; a < 3; ++a) cx[a] = h * std::nearbyint(cx[a] / h);
       // the cells that a boundary sample can reach: a sub-cell centre p counts when |p - c| < r + h/2
@@ -361,22 +375,71 @@ void PsmCouplerOf<S>::build(const dem::Particles& p, const std::vector<ClosureSa
     cov_.mixed[s] = std::uint8_t(by_slot_start_[s + 1] - by_slot_start_[s] > 1);
     mixed += cov_.mixed[s];
   }
-  constexpr std::size_t W = std::size_t(lbm::simd::Vec<S>::width);
   cov_.read_everywhere_if_dense();
-  // the closure's weight per particle, from the fluid at it and the voidage around it (raw fractions)
-  if (prm_.drag.active()) closure_weights_of(p, *closure, liquid_flags, liquid_mask);
-  else kp_.clear();
+  // the closure's weight per particle, from the fluid at it and the voidage around it (its own
+  // fractions before the cap)
+  if (prm_.drag.active()) {
+    own_.resize(np);
+    for (std::size_t i = 0; i < np; ++i) {
+      double own = 0.0;
+      for (std::size_t k = pstart_[i]; k < pstart_[i + 1]; ++k) own += contrib_[k].eps;
+      own_[i] = own;
+    }
+    closure_weights_of(p, *closure, liquid_flags, liquid_mask);
+  } else {
+    kp_.clear();
+  }
+  form_moments(p, true);
+  stats_.covered_cells = slots;
+  stats_.reused = reused;
+  stats_.contributions = contrib_.size();
+  stats_.mixed_cells = mixed;
+  // the caches now hold every contribution (each sphere snapped): the next build may keep them
+  geometry_valid_ = h > 0.0 && unsnapped == 0;
+}
+
+// Every sphere of p under the snap (a kernel cube or a sampled overlap: not sub-cell), at the
+// snapped centre, particle and radius its cache holds.
+template <class S>
+bool PsmCouplerOf<S>::keeps_geometry(const dem::Particles& p) const {
+  const std::size_t np = p.size();
+  if (cache_.size() < np) return false;
+  const double h = prm_.snap;
+  int moved = 0;
+#pragma omp parallel for schedule(static) reduction(+ : moved) if (np > prm_.parallel.coverage_spheres)
+  for (std::size_t i = 0; i < np; ++i) {
+    const double r = units_.length_to_lattice(p.radius[i]);
+    const OverlapCache& oc = cache_[i];
+    if (!(unresolved(r) || r > prm_.cic_radius) || oc.id != p.id[i] || oc.radius != p.radius[i]) {
+      ++moved;
+      continue;
+    }
+    const auto cx = to_lattice(p.x[i]);
+    for (int a = 0; a < 3; ++a)
+      if (h * std::nearbyint(cx[a] / h) != oc.c[a]) { ++moved; break; }
+  }
+  return moved == 0;
+}
+
+// Step 5 of build: group sums per slot of the contributions' fractions (capped at 1 first when
+// `cap`: Owen et al. 2011; a kept geometry holds the capped ones), E, B, EU, EUU, and q = m = 0.
+template <class S>
+void PsmCouplerOf<S>::form_moments(const dem::Particles& p, bool cap) {
+  const std::size_t slots = cov_.slots;
+  constexpr std::size_t W = std::size_t(lbm::simd::Vec<S>::width);
   const double* kp = kp_.empty() ? nullptr : kp_.data();
   std::size_t capped = 0;
   double vol = 0.0;
 #pragma omp parallel for schedule(static) reduction(+ : capped, vol) if (slots > prm_.parallel.coverage_slots)
   for (std::size_t s = 0; s < slots; ++s) {
-    double E = 0.0;
-    for (std::uint32_t k = by_slot_start_[s]; k < by_slot_start_[s + 1]; ++k) E += contrib_[by_slot_[k]].eps;
-    if (E > 1.0) {
-      const double f = 1.0 / E;
-      for (std::uint32_t k = by_slot_start_[s]; k < by_slot_start_[s + 1]; ++k) contrib_[by_slot_[k]].eps *= f;
-      ++capped;
+    if (cap) {
+      double E = 0.0;
+      for (std::uint32_t k = by_slot_start_[s]; k < by_slot_start_[s + 1]; ++k) E += contrib_[by_slot_[k]].eps;
+      if (E > 1.0) {
+        const double f = 1.0 / E;
+        for (std::uint32_t k = by_slot_start_[s]; k < by_slot_start_[s + 1]; ++k) contrib_[by_slot_[k]].eps *= f;
+        ++capped;
+      }
     }
     double e = 0, b = 0, eu[3] = {0, 0, 0}, euu[6] = {0, 0, 0, 0, 0, 0};
     for (std::uint32_t k = by_slot_start_[s]; k < by_slot_start_[s + 1]; ++k) {
@@ -405,11 +468,7 @@ void PsmCouplerOf<S>::build(const dem::Particles& p, const std::vector<ClosureSa
     for (int a = 0; a < 3; ++a) cov_.m[a][s] = S(0);
     vol += std::min(e, 1.0);
   }
-  stats_.covered_cells = slots;
-  stats_.reused = reused;
-  stats_.contributions = contrib_.size();
-  stats_.capped_cells = capped;
-  stats_.mixed_cells = mixed;
+  if (cap) stats_.capped_cells = capped;  // (a kept geometry keeps its caps)
   stats_.solid_volume = vol;
 }
 
@@ -484,8 +543,7 @@ void PsmCouplerOf<S>::closure_weights_of(const dem::Particles& p, const std::vec
     int lo[3], hi[3];
     box_of(i, lo, hi);
     const double solid = solid_blocks_.box(lo, hi), fluid = liquid_blocks_.box(lo, hi);
-    double own = 0.0;
-    for (std::size_t k = pstart_[i]; k < pstart_[i + 1]; ++k) own += contrib_[k].eps;
+    const double own = own_[i];
     double eps = fluid - own > 0.5 ? 1.0 - (solid - own) / (fluid - own) : 1.0;
     eps = std::clamp(eps, dc.min_porosity, 1.0);
     // slip and the weight

@@ -59,6 +59,11 @@ struct PsmParams {
   // state alone (the same bits with or without the reuse, after a restart, on any thread count).
   // The error: a centre displaced by at most h/2 per axis (docs/psm.md, "coverage snap").
   double snap = 0.0;
+  // With the snap: a build in which every sphere keeps the snapped centre, particle and radius of the
+  // last build (a deposit at rest) keeps that build's cells, slots, fractions and caps, and forms
+  // only the moments anew (solid velocities, the closure's weights): the bits of a full build, as a
+  // function of the present particles alone. false: the full build every time (tests).
+  bool keep_geometry = true;
   std::array<double, 3> origin{0, 0, 0};   // SI position of the lattice's lower corner
   lbm::ParallelThresholds parallel;         // sizes from which the passes are threaded
   // Drag of the spheres the lattice does not resolve (drag_closure.hpp); resolved: B = E for all.
@@ -94,6 +99,8 @@ struct CachedOverlap {
 struct CoverageStats {
   std::size_t covered_cells = 0, contributions = 0, capped_cells = 0;
   std::size_t reused = 0;       // sampled spheres whose overlaps were reused (coverage snap)
+  bool geometry_kept = false;   // the last build kept the geometry of the one before (keep_geometry)
+  std::size_t kept_builds = 0;  // builds that kept it, since construction
   std::size_t mixed_cells = 0;  // cells shared by two or more contributions
   std::size_t closure_spheres = 0;  // spheres under the drag closure
   double closure_weight_mean = 0;   // their mean weight k (drag_closure.hpp)
@@ -165,6 +172,11 @@ class PsmCouplerOf {
     std::vector<CachedOverlap> cells;
   };
   std::vector<OverlapCache> cache_;
+  bool geometry_valid_ = false;                   // the caches hold the last full build's geometry
+  std::size_t kept_builds_ = 0;
+  std::vector<double> own_;                       // per particle: the sum of its fractions before the cap
+  bool keeps_geometry(const dem::Particles& p) const;  // every sphere at its cached snapped centre
+  void form_moments(const dem::Particles& p, bool cap);  // step 5 of build: caps, E, B, EU, EUU, q = m = 0
   std::size_t reused_ = 0;                        // spheres that reused their overlaps (last build)
   std::vector<std::size_t> block_start_;          // per thread: its first particle (equal shares of work_)
   std::vector<double> work_;                      // per particle: its estimated overlap work

@@ -127,6 +127,75 @@ TEST(CoverageSnap, ReuseGivesTheBitsOfAFreshBuild) {
   }
 }
 
+// A deposit at rest: between builds every sphere stays at its snapped centre (moves of a small
+// fraction of h) while its velocity changes. The kept geometry (PsmParams::keep_geometry: cells,
+// slots, capped fractions of the last build; only the moments formed anew) gives the bits of the
+// full build, with and without the drag closure, capped cells included; a sphere that crosses to
+// another snapped centre sends the next build down the full path.
+TEST(CoverageSnap, KeptGeometryGivesTheBitsOfAFullBuild) {
+  const lbm::UnitConverter units{1e-3, 1e-4, 1000.0};
+  const int nx = 30, ny = 14, nz = 16;
+  const lbm::Geometry geo = box(nx, ny, nz, {false, true, false});
+  lbm::FluidParams fp;
+  const std::vector<lbm::Span> spans = lbm::FluidSolver<double>(geo, fp).fluid_spans();
+  const double h = 0.0625;
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  auto dem = dem_system(2500.0, {0, 0, 0});
+  for (int i = 0; i < 60; ++i) {  // overlapping spheres 1.2-7 cells across, centres h/8 from a snapped one
+    const double r = 0.6 + 2.9 * U(rng);
+    auto snapped = [&](double x) { return h * std::nearbyint(x / h) + h / 8; };
+    dem->add_particle({at(units, snapped(2 + (nx - 3) * U(rng)), snapped(ny * U(rng)), snapped(2 + (nz - 3) * U(rng))),
+                       units.length_to_si(r), 0, false, {U(rng) - 0.5, U(rng) - 0.5, U(rng) - 0.5}, {10 * U(rng), -10 * U(rng), 5 * U(rng)}});
+  }
+  const dem::Particles start = dem->particles();
+  for (const bool closure : {false, true}) {
+    dem->particles() = start;
+    auto& P = dem->particles();
+    coupling::psm::PsmParams pp;
+    pp.subcells = 3;
+    pp.snap = h;
+    pp.parallel = lbm::ParallelThresholds::always();
+    if (closure) {
+      pp.drag.model = coupling::psm::DragModel::di_felice;
+      pp.drag.resolved_diameter = 4.0;
+      pp.viscosity = 1e-3;
+    }
+    coupling::psm::PsmParams full_p = pp;
+    full_p.keep_geometry = false;
+    coupling::psm::PsmCouplerOf<double> keeping(geo, spans, units, pp), full(geo, spans, units, full_p);
+    std::vector<coupling::psm::ClosureSample> samples(P.size());
+    std::size_t kept = 0;
+    for (int round = 0; round < 6; ++round) {
+      for (auto& c : samples) c = {{0.01 * U(rng), 0.0, -0.01 * U(rng)}, 1.0 + 0.2 * U(rng), 1.0 + U(rng)};
+      for (std::size_t i = 0; i < P.size(); ++i) {  // at rest: a thousandth of h; round 3: one sphere crosses
+        const double step = units.length_to_si((round == 3 && i == 7 ? 0.6 : 1e-3 * (U(rng) - 0.5)) * h);
+        P.x[i] = P.x[i] + dem::Vec3{step, -step, step};
+        P.v[i] = dem::Vec3{U(rng) - 0.5, U(rng) - 0.5, U(rng) - 0.5};
+        P.omega[i] = dem::Vec3{10 * U(rng), 0.0, -10 * U(rng)};
+      }
+      const auto* cs = closure ? &samples : nullptr;
+      keeping.build(P, cs);
+      full.build(P, cs);
+      SCOPED_TRACE("round " + std::to_string(round) + (closure ? ", closure" : ""));
+      expect_same_coverage(keeping, full);
+      EXPECT_EQ(keeping.stats().capped_cells, full.stats().capped_cells);
+      EXPECT_EQ(std::memcmp(&keeping.stats().solid_volume, &full.stats().solid_volume, sizeof(double)), 0);
+      if (closure) {
+        EXPECT_EQ(std::memcmp(keeping.closure_weights().data(), full.closure_weights().data(), P.size() * sizeof(double)), 0);
+        EXPECT_EQ(std::memcmp(keeping.coverage().B.data(), full.coverage().B.data(), keeping.coverage().slots * sizeof(double)), 0);
+      }
+      // kept from the second build on, except the build after the crossing
+      EXPECT_EQ(keeping.stats().geometry_kept, round > 0 && round != 3);
+      EXPECT_FALSE(full.stats().geometry_kept);
+      kept += keeping.stats().geometry_kept;
+    }
+    EXPECT_EQ(kept, 4u);
+    EXPECT_GT(keeping.stats().capped_cells, 0u) << "the caps are kept too";
+    EXPECT_GT(keeping.stats().mixed_cells, 0u);
+  }
+}
+
 // Against the exact path: a snapped sphere's solid field is the exact field of the sphere at the
 // rounded centre (cell by cell), so it is the exact one displaced by at most h/2 per axis: the
 // centroids differ by the rounding, and the cell-by-cell difference is that of a displacement
