@@ -11,6 +11,9 @@ CouplingSI read_coupling(const std::optional<Table>& coupling, const std::option
   if (coupling) {
     s.subcells = int(coupling->integer_or("subcells", 5, 1, 16));
     s.coverage_snap = coupling->number_or("coverage_snap", 0.0, {.min = 0.0, .max = 0.5}, "cells");
+    if (s.coverage_snap > 0.0) s.keep_geometry = coupling->boolean_or("keep_geometry", true);
+    else if (coupling->has("keep_geometry"))
+      coupling->fail("keep_geometry", "is a key of coupling.coverage_snap > 0 only (here 0: every build is the full one)");
     s.drag = coupling->choice_or("drag", "resolved", {"resolved", "di_felice"});
     if (s.drag == "di_felice") {
       s.resolved_diameter = coupling->number_or("resolved_diameter", 8.0, {.min = 0.0, .min_inclusive = false}, "cells");
@@ -58,6 +61,7 @@ coupling::CouplingParams coupling_params(const CouplingSI& s, double rho_fluid, 
   p.psm.drag.resolved_diameter = s.resolved_diameter;
   p.psm.viscosity = viscosity;
   p.psm.snap = s.coverage_snap;
+  p.psm.keep_geometry = s.keep_geometry;
   p.dem_substeps = s.dem_substeps;
   p.dem_dt_max = s.dem_dt_max;
   p.displacement = s.displacement;

@@ -7,6 +7,9 @@
 //                coverage_snap number in [0, 0.5] [cells], default 0 (the exact path): sphere centres
 //                              rounded to multiples of it for the overlaps, which a sphere then
 //                              reuses while its rounded centre stays (coupling/psm/psm_coupler.hpp)
+//                keep_geometry boolean, default true (coverage_snap > 0 only): a build in which every
+//                              sphere keeps its rounded centre keeps the last build's cells and
+//                              fractions, the same bits (false: every build the full one; A/B runs)
 //                drag          "resolved" (default: B = E, the partially saturated cells' own drag) |
 //                              "di_felice": spheres below resolved_diameter take Di Felice's (1994)
 //                              drag through the solid term (coupling/psm/drag_closure.hpp, docs/psm.md)
@@ -49,6 +52,7 @@ namespace scene {
 struct CouplingSI {
   int subcells = 5;
   double coverage_snap = 0.0;  // cells, 0 = the exact path
+  bool keep_geometry = true;   // with the snap: a deposit at rest keeps the last build's geometry (exact)
   std::string drag = "resolved";   // "resolved" | "di_felice" (coupling/psm/drag_closure.hpp)
   double resolved_diameter = 8.0;  // cells: di_felice for the spheres below it
   int dem_substeps = 0;

@@ -13,6 +13,7 @@ TEST(PsmScene, DefaultsValuesAndErrors) {
     EXPECT_EQ(s.subcells, 4);
     EXPECT_EQ(s.coverage_snap, 0.0625);
     EXPECT_EQ(scene::coupling_params(s, 1000.0, 2000.0).psm.snap, 0.0625);
+    EXPECT_TRUE(scene::coupling_params(s, 1000.0, 2000.0).psm.keep_geometry);  // the default with the snap
     EXPECT_EQ(s.dem_substeps, 12);
     EXPECT_EQ(s.seed_block, 6);
     const auto p = scene::coupling_params(s, 1000.0, 2000.0);
@@ -40,6 +41,13 @@ TEST(PsmScene, DefaultsValuesAndErrors) {
   fails("[coupling]\nsubcells = 0\n", "off", "subcells");
   fails("[coupling]\ncoverage_snap = 0.75\n", "off", "coverage_snap");
   fails("[coupling]\ncoverage_snap = -0.1\n", "off", "coverage_snap");
+  fails("[coupling]\nkeep_geometry = false\n", "off", "keep_geometry");  // without the snap
+  fails("[coupling]\ncoverage_snap = 0.0625\nkeep_geometry = 1\n", "off", "keep_geometry");
+  {
+    const auto r = SceneReader::from_string("[coupling]\ncoverage_snap = 0.0625\nkeep_geometry = false\n");
+    const auto s = scene::read_coupling(r.root().optional_table("coupling"), std::nullopt, "off");
+    EXPECT_FALSE(scene::coupling_params(s, 1000.0, 2000.0).psm.keep_geometry);
+  }
   fails("[coupling]\nsubsteps = 3\n", "off", "substeps");          // unknown key
   fails("[fines]\ndensity = 2000.0\n", "off", "fines");            // table without the effect
   fails("[fines]\nseed_block = 3\n", "transport", "seed_block");   // seed-only key
