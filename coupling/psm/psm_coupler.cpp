@@ -132,11 +132,9 @@ void PsmCouplerOf<S>::build(const dem::Particles& p, const std::vector<ClosureSa
       auto cx = to_lattice(p.x[i]);
       const double r = units_.length_to_lattice(p.radius[i]);
       const bool kernel = unresolved(r);
-      // snapped and cached: the overlap spheres and the closure's kernel cubes (not the sub-cell
-      // ones, whose trilinear weights are already smooth and cheap)
-      const bool snapped = h > 0.0 && (kernel || r > prm_.cic_radius);
-      unsnapped += !snapped;
-      if (snapped)
+      const bool snap = snapped(r);
+      unsnapped += !snap;
+      if (snap)
         for (int a = 0; a < 3; ++a) cx[a] = h * std::nearbyint(cx[a] / h);
       // the cells that a boundary sample can reach: a sub-cell centre p counts when |p - c| < r + h/2
       // (overlap.hpp) and lies within 1/2 - h/2 of its cell centre, so |i - c| < r + 1/2 per axis
@@ -160,7 +158,7 @@ void PsmCouplerOf<S>::build(const dem::Particles& p, const std::vector<ClosureSa
         std::atomic_ref<std::int32_t>(slot_of_cell_[cell]).store(-2, std::memory_order_relaxed);
         std::atomic_ref<std::uint8_t>(row_touched_[row]).store(1, std::memory_order_relaxed);
       };
-      OverlapCache* oc = snapped ? &cache_[i] : nullptr;
+      OverlapCache* oc = snap ? &cache_[i] : nullptr;
       if (oc && oc->id == p.id[i] && oc->radius == p.radius[i] && oc->c[0] == cx[0] && oc->c[1] == cx[1] && oc->c[2] == cx[2]) {
         for (const CachedOverlap& o : oc->cells) push(o.cell, o.row, o.eps, dem::Vec3{o.r[0], o.r[1], o.r[2]});
         ++reused;
@@ -410,7 +408,7 @@ bool PsmCouplerOf<S>::keeps_geometry(const dem::Particles& p) const {
   for (std::size_t i = 0; i < np; ++i) {
     const double r = units_.length_to_lattice(p.radius[i]);
     const OverlapCache& oc = cache_[i];
-    if (!(unresolved(r) || r > prm_.cic_radius) || oc.id != p.id[i] || oc.radius != p.radius[i]) {
+    if (!snapped(r) || oc.id != p.id[i] || oc.radius != p.radius[i]) {
       ++moved;
       continue;
     }

@@ -200,6 +200,9 @@ class PsmCouplerOf {
   // a sphere of radius r [cells] under the closure, and the side of its kernel [cells]
   bool unresolved(double r) const { return prm_.drag.active() && 2.0 * r < prm_.drag.resolved_diameter; }
   double kernel_side(double r) const { return std::max(prm_.drag.kernel_width * 2.0 * r, 2.0); }
+  // a sphere of radius r [cells] whose overlaps the snap rounds and caches: a closure cube or a
+  // sampled overlap (not a sub-cell sphere, whose trilinear weights are smooth and cheap)
+  bool snapped(double r) const { return prm_.snap > 0.0 && (unresolved(r) || r > prm_.cic_radius); }
 };
 
 template <class S>
