@@ -228,71 +228,126 @@ void FinesModel::transport(Fluid& fluid) {
   }
   const std::size_t nt = touched_.size();
   constexpr int L = Q - 1;  // links per cell
-  if (link_nb_.size() < nt * L) {
-    link_nb_.resize(nt * L);
-    link_phi_.resize(nt * L);
-  }
+  // The work list in chunks of kChunk cells; a chunk's fluxes are stored link by link
+  // (lphi[(chunk L + i) kChunk + position]), so that over each run of consecutive cells a link's
+  // flux is a difference of two contiguous population streams (vectorised, prefetched), where a cell
+  // by cell loop reads 36 streams at once. A cell's sums still take its links in order 1..18, the
+  // same arithmetic as the cell by cell loop; the compiler's contraction into fused multiply-adds
+  // differs between the two loops, so a cell's update agrees with the cell by cell loop's to
+  // round-off (session 27, on the slope case: within 2.4 ulp of its terms' magnitude).
+  constexpr std::size_t kChunk = 128;
+  const std::size_t nchunks = (nt + kChunk - 1) / kChunk;
+  if (link_phi_.size() < nchunks * L * kChunk) link_phi_.resize(nchunks * L * kChunk);
+  if (link_nb_.size() < nt * L) link_nb_.resize(nt * L);
   std::ptrdiff_t* __restrict lnb = link_nb_.data();
   double* __restrict lphi = link_phi_.data();
-  // pass 1: each link's neighbour and flux (kept for pass 2), and for a cell holding fines its
-  // concentration per unit mass times the outflow limiter
-#pragma omp parallel for schedule(static) if (nt > p_.parallel_cells)
-  for (std::size_t k = 0; k < nt; ++k) {
-    const std::size_t cell = touched_[k];
-    if (bulk[cell] == kBulk && hooks::full_links(fluid, cell)) {  // neighbours cell + off (not stored)
-      for (int i = 1; i < Q; ++i) lphi[k * L + i - 1] = diff(cell, i, cell + off[i]);
-    } else if (bulk[cell] == kDirect || bulk[cell] == kBulk) {  // neighbours cell + off or walls (not stored)
-      for (int i = 1; i < Q; ++i) {
-        const std::ptrdiff_t n = resolve(cell + off[i]);
-        lphi[k * L + i - 1] = n < 0 ? 0.0 : flux(cell, i, std::size_t(n));
-      }
-    } else {
-      for (int i = 1; i < Q; ++i) {
-        const std::ptrdiff_t n = resolve(cell + off[i]);
-        lnb[k * L + i - 1] = n;
-        lphi[k * L + i - 1] = n < 0 ? 0.0 : flux(cell, i, std::size_t(n));
-      }
+  const std::size_t* __restrict list = touched_.data();
+  // the runs of consecutive cells in a chunk: f(first list position, its cell, length)
+  auto for_runs = [list, nt](std::size_t c, auto&& f) {
+    const std::size_t k1 = std::min(nt, (c + 1) * kChunk);
+    for (std::size_t a = c * kChunk; a < k1;) {
+      std::size_t b = a + 1;
+      while (b < k1 && list[b] == list[b - 1] + 1) ++b;
+      f(a, list[a], b - a);
+      a = b;
     }
-    scale_[cell] = 0.0;
-    if (!(vf_[cell] > 0.0)) continue;
-    const double mass = hooks::cell_mass(fluid, cell);
-    if (!(mass > 0.0)) continue;  // no fluid here (free surface): nothing flows out
-    const double conc = vf_[cell] / mass;
-    double out = 0.0;
-    for (int i = 0; i < L; ++i)
-      if (lphi[k * L + i] > 0.0) out += lphi[k * L + i] * conc;
-    if (std::isfinite(out) && std::isfinite(conc)) {
-      const double lim = out > vf_[cell] ? vf_[cell] / out : 1.0;
-      scale_[cell] = conc * lim;  // fines per unit mass leaving the cell
-    } else {
-      // a nearly empty interface cell (mass ~1e-318 against its fines: conc overflows, and
-      // conc * lim would be inf * 0): the limiter binds, all its fines leave over its outflow
-      double sp = 0.0;
-      for (int i = 0; i < L; ++i)
-        if (lphi[k * L + i] > 0.0) sp += lphi[k * L + i];
-      scale_[cell] = sp > 0.0 ? vf_[cell] / sp : 0.0;
+  };
+  // a liquid cell whose 18 neighbours are interior fluid cells: every link's flux is the plain
+  // population difference to the cell at its offset
+  auto plain = [&](std::size_t cell) { return bulk[cell] == kBulk && hooks::full_links(fluid, cell); };
+  // pass 1: each link's flux (and, next to a periodic image, its neighbour) kept for pass 2, and
+  // for a cell holding fines its concentration per unit mass times the outflow limiter
+#pragma omp parallel for schedule(static) if (nt > p_.parallel_cells)
+  for (std::size_t c = 0; c < nchunks; ++c) {
+    double* __restrict ph = lphi + c * L * kChunk;
+    // the plain difference for every cell of a run (a cell that is not plain takes its own below)
+    for_runs(c, [&](std::size_t a, std::size_t cell0, std::size_t n) {
+      double* __restrict dst = ph + (a - c * kChunk);
+      for (int i = 1; i < Q; ++i) {
+        const auto* __restrict pi = &P[i][0] + cell0;
+        const auto* __restrict po = &P[opp[i]][0] + (cell0 + off[i]);
+        double* __restrict d = dst + std::size_t(i - 1) * kChunk;
+        for (std::size_t j = 0; j < n; ++j) d[j] = kf * (double(pi[j]) - double(po[j]));
+      }
+    });
+    const std::size_t k1 = std::min(nt, (c + 1) * kChunk);
+    for (std::size_t k = c * kChunk; k < k1; ++k) {
+      const std::size_t cell = list[k], kk = k - c * kChunk;
+      if (!plain(cell)) {
+        const bool image = bulk[cell] == kImage;  // neighbours stored for pass 2
+        for (int i = 1; i < Q; ++i) {
+          const std::ptrdiff_t n = resolve(cell + off[i]);
+          if (image) lnb[k * L + i - 1] = n;
+          ph[std::size_t(i - 1) * kChunk + kk] = n < 0 ? 0.0 : flux(cell, i, std::size_t(n));
+        }
+      }
+      scale_[cell] = 0.0;
+      if (!(vf_[cell] > 0.0)) continue;
+      const double mass = hooks::cell_mass(fluid, cell);
+      if (!(mass > 0.0)) continue;  // no fluid here (free surface): nothing flows out
+      const double conc = vf_[cell] / mass;
+      // the outflows (an inflow adds a zero: the same sum as a branch on the sign)
+      double out = 0.0;
+      for (int i = 0; i < L; ++i) out += std::max(ph[std::size_t(i) * kChunk + kk], 0.0) * conc;
+      if (std::isfinite(out) && std::isfinite(conc)) {
+        const double lim = out > vf_[cell] ? vf_[cell] / out : 1.0;
+        scale_[cell] = conc * lim;  // fines per unit mass leaving the cell
+      } else {
+        // a nearly empty interface cell (mass ~1e-318 against its fines: conc overflows, and
+        // conc * lim would be inf * 0): the limiter binds, all its fines leave over its outflow
+        double sp = 0.0;
+        for (int i = 0; i < L; ++i) sp += std::max(ph[std::size_t(i) * kChunk + kk], 0.0);
+        scale_[cell] = sp > 0.0 ? vf_[cell] / sp : 0.0;
+      }
     }
   }
   // pass 2: each link's flux, the same value seen from both of its cells (exact antisymmetry);
   // scale_ is 0 outside the touched cells (reset below), so untouched neighbours give nothing;
-  // then the cell's new fines volume and fraction (Eq. 1-3)
+  // then the cell's new fines volume and fraction (Eq. 1-3). Upwind without a branch on the
+  // link's sign: the outflow part takes the cell's own limited concentration, the inflow part its
+  // neighbour's, and the other part adds a zero (the same sum as the branches: scale_ is finite).
+  // Over a run the neighbour is the cell at the link's offset (a wall link has no flux and a wall
+  // no scale); a cell next to a periodic image takes its stored neighbours instead.
 #pragma omp parallel for schedule(static) if (nt > p_.parallel_cells)
-  for (std::size_t k = 0; k < nt; ++k) {
-    const std::size_t cell = touched_[k];
-    const bool direct = bulk[cell] != kImage;
-    double d = 0.0;
-    for (int i = 0; i < L; ++i) {
-      const double phi = lphi[k * L + i];
-      if (phi > 0.0) d -= phi * scale_[cell];
-      else if (phi < 0.0) d += (-phi) * scale_[direct ? cell + off[i + 1] : std::size_t(lnb[k * L + i])];
-    }
-    // the new volume and its fraction pushed to the fluid in the same pass (a cell's update reads
-    // no other cell's vf_)
-    const double old = vf_[cell], now = old + d;
-    vf_[cell] = now;  // >= 0 by the limiter up to round-off (not clipped: exact totals)
-    if (now != old || old > 0.0) {
-      const double f = std::max(0.0, now), fl = (1.0 - efrac_[cell]) * hooks::fluid_share(fluid, cell);
-      push(fluid, cell, f > 0.0 ? f / (f + fl) : 0.0);
+  for (std::size_t c = 0; c < nchunks; ++c) {
+    const double* __restrict ph = lphi + c * L * kChunk;
+    double dv[kChunk];
+    for_runs(c, [&](std::size_t a, std::size_t cell0, std::size_t n) {
+      double* __restrict d = dv + (a - c * kChunk);
+      const double* __restrict own = scale_.data() + cell0;
+      for (std::size_t j = 0; j < n; ++j) d[j] = 0.0;
+      for (int i = 1; i < Q; ++i) {
+        const double* __restrict src = ph + std::size_t(i - 1) * kChunk + (a - c * kChunk);
+        const double* __restrict nb = scale_.data() + (cell0 + off[i]);
+        for (std::size_t j = 0; j < n; ++j) {
+          const double phi = src[j];
+          d[j] = d[j] - std::max(phi, 0.0) * own[j];
+          d[j] = d[j] + std::max(-phi, 0.0) * nb[j];
+        }
+      }
+    });
+    const std::size_t k1 = std::min(nt, (c + 1) * kChunk);
+    for (std::size_t k = c * kChunk; k < k1; ++k) {
+      const std::size_t cell = list[k], kk = k - c * kChunk;
+      double d = dv[kk];
+      if (bulk[cell] == kImage) {
+        const double own = scale_[cell];
+        d = 0.0;
+        for (int i = 0; i < L; ++i) {
+          const double phi = ph[std::size_t(i) * kChunk + kk];
+          const std::ptrdiff_t n = lnb[k * L + i];
+          d = d - std::max(phi, 0.0) * own;
+          d = d + std::max(-phi, 0.0) * scale_[n < 0 ? cell : std::size_t(n)];
+        }
+      }
+      // the new volume and its fraction pushed to the fluid in the same pass (a cell's update
+      // reads no other cell's vf_)
+      const double old = vf_[cell], now = old + d;
+      vf_[cell] = now;  // >= 0 by the limiter up to round-off (not clipped: exact totals)
+      if (now != old || old > 0.0) {
+        const double f = std::max(0.0, now), fl = (1.0 - efrac_[cell]) * hooks::fluid_share(fluid, cell);
+        push(fluid, cell, f > 0.0 ? f / (f + fl) : 0.0);
+      }
     }
   }
   // Free surface: a cell that emptied this step hands its fines to its fluid neighbours (equally);
