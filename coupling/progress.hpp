@@ -11,8 +11,11 @@ namespace coupling {
 class Progress {
  public:
   // `rate_unit` names what `updates` counts, e.g. "MLUPS" (cells) or "M particle-steps/s".
-  explicit Progress(double end_time, std::string rate_unit = "MLUPS", double min_interval_s = 0.5)
-      : unit_(std::move(rate_unit)), end_(end_time), min_dt_(min_interval_s), tty_(isatty(fileno(stderr))), t0_(clock::now()), last_(t0_) {}
+  // `start_time`: the simulated time this process starts from (a resumed run's checkpoint time);
+  // the ETA extrapolates the rate since then, not since t = 0.
+  Progress(double start_time, double end_time, std::string rate_unit = "MLUPS", double min_interval_s = 0.5)
+      : unit_(std::move(rate_unit)), start_(start_time), end_(end_time), min_dt_(min_interval_s), tty_(isatty(fileno(stderr))),
+        t0_(clock::now()), last_(t0_) {}
 
   // `t` simulated seconds done; `updates` cell (or particle) updates since the start.
   void update(double t, double updates, const std::string& extra, bool force = false) {
@@ -22,7 +25,8 @@ class Progress {
     last_ = now;
     const double wall = std::chrono::duration<double>(now - t0_).count();
     const double frac = end_ > 0 ? std::min(1.0, t / end_) : 1.0;
-    const double eta = frac > 0 ? wall * (1.0 - frac) / frac : 0.0;
+    const double done = t - start_, left = std::max(0.0, end_ - t);  // simulated seconds since this process started, and to go
+    const double eta = done > 0 ? wall * left / done : 0.0;
     std::fprintf(stderr, "%st = %.4g / %.4g s (%5.1f%%) | elapsed %s | ETA %s | %.2f %s%s%s", tty_ ? "\r\033[K" : "", t, end_,
                  100.0 * frac, hms(wall).c_str(), hms(eta).c_str(), wall > 0 ? updates / wall / 1e6 : 0.0,
                  unit_.c_str(), extra.empty() ? "" : " | ", extra.c_str());
@@ -43,7 +47,7 @@ class Progress {
     return b;
   }
   std::string unit_;
-  double end_, min_dt_;
+  double start_, end_, min_dt_;
   bool tty_;
   clock::time_point t0_, last_;
 };

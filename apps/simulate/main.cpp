@@ -124,7 +124,7 @@ int main(int argc, char** argv) {
       const std::vector<double> row(run.series.begin() + k * names.size(), run.series.begin() + (k + 1) * names.size());
       series.append(row);
     }
-    coupling::Progress progress(sc.time.end, sim->has_fluid() ? "MLUPS" : "M particle-steps/s");
+    coupling::Progress progress(sim->time(), sc.time.end, sim->has_fluid() ? "MLUPS" : "M particle-steps/s");
     const long every = std::max(1L, long(std::llround(uc.time_to_steps(sc.output.interval))));
     const long steps0 = sim->steps_done();
     const double wall0 = run.wall_time;

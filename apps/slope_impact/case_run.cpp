@@ -118,7 +118,7 @@ CaseSeries run_case(const scene::Scene& sc, const std::string& out, const RunOpt
   }
   io::TimeSeriesWriter series(out + "/series.h5", cols, {{"scene", sc.name}, {"case", opt.label}});
   coupling::ProbeLog probes(out, sim, sc.output.probe_interval, run, {{"scene", sc.name}, {"case", opt.label}});
-  coupling::Progress progress(sc.time.end, sim.has_fluid() ? "MLUPS" : "M particle-steps/s");
+  coupling::Progress progress(sim.time(), sc.time.end, sim.has_fluid() ? "MLUPS" : "M particle-steps/s");
   const long steps0 = sim.steps_done();
   const double wall0 = run.wall_time;
   const double dt = sim.has_fluid() ? sim.units().dt() : sim.dem_dt();

@@ -5,6 +5,7 @@
 // more mobile (front velocity at the gauge), load the barrier harder (peak B) and give the fluid a
 // larger share of the load, each by more than two standard errors of the difference of the
 // ensemble means: a single realisation decides nothing (five 1 cm runs of case 6 span 213-336 N).
+// It must also reach the barrier earlier, and alpha must lie within the scatter of the Cui curve.
 // Output in $SLOPE_TRENDS_OUT (default /tmp/debris_slope_trends)/case_N/rK; $SLOPE_TRENDS_ARGS
 // adds options (e.g. "--grain-scale 2 --end 4", the coarse cases of the main job);
 // SLOPE_TRENDS_REUSE=1 checks the summaries already there without running.
@@ -59,4 +60,21 @@ TEST(SlopeTrends, MoreFinesMoreMobileHarderImpactLargerFluidShare) {
   check("front velocity [m/s]", "v_front_m_s");
   check("peak B force [N]", "peak_B_force_N");
   check("fluid share at B", "fluid_share_at_B");
+  // mobility over the whole run-out: the mixture with more fines reaches the barrier earlier
+  // (the negated arrival time grows), the seed's "higher mobility" read as a travel time
+  {
+    const double a = csv.at(r2, "t_arrival_barrier_s"), b = csv.at(r6, "t_arrival_barrier_s");
+    const double se = std::hypot(csv.at(r2, "t_arrival_barrier_s_se"), csv.at(r6, "t_arrival_barrier_s_se"));
+    std::printf("[trends] arrival at the barrier [s]: case 2 %.4g, case 6 %.4g; earlier by %.3g = %.2f SE\n", a, b, a - b, (a - b) / se);
+    EXPECT_GT(a - b, 2.0 * se) << "the mixture with more fines does not reach the barrier earlier by more than 2 standard errors";
+  }
+  // alpha (Eq. 5, from the surge) against Cui et al.'s alpha = 5.3 Fr^-1.5 (Eq. 6) at the case's own
+  // Fr: within a factor 2 either way, our reading of the scatter of the data the curve was fitted
+  // to (seed Fig. 5; Cui et al. 2015 give no bound), the ensemble's standard error added
+  for (const long r : {r2, r6}) {
+    const double al = csv.at(r, "alpha"), se = csv.at(r, "alpha_se"), cui = csv.at(r, "alpha_cui_5.3Fr^-1.5");
+    std::printf("[trends] alpha, case %s: %.3g +- %.2g against Cui's %.3g (ratio %.2f)\n", r == r2 ? "2" : "6", al, se, cui, al / cui);
+    EXPECT_LE(al - 2.0 * se, 2.0 * cui) << "alpha lies above the scatter of the Cui curve";
+    EXPECT_GE(al + 2.0 * se, 0.5 * cui) << "alpha lies below the scatter of the Cui curve";
+  }
 }
