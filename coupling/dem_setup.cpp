@@ -92,8 +92,12 @@ DemSetup build_dem(const scene::Scene& s) {
   if (s.effects.rolling_friction)
     prm.rolling = s.particles.rolling == "cdt" ? dem::RollingModel::cdt : dem::RollingModel::epsd2;
   if (s.effects.breakage) {
-    const bool impact = s.particles.breakage_criterion == "impact_force";
-    prm.breakage.criterion = impact ? dem::BreakageCriterion::impact_force : dem::BreakageCriterion::max_normal_force;
+    const std::string& bc = s.particles.breakage_criterion;
+    prm.breakage.criterion = bc == "impact_force"    ? dem::BreakageCriterion::impact_force
+                             : bc == "impact_energy" ? dem::BreakageCriterion::impact_energy
+                                                     : dem::BreakageCriterion::max_normal_force;
+    prm.breakage.f_mat = s.particles.impact_f_mat;
+    prm.breakage.xw_min = s.particles.impact_xw_min;
     prm.breakage.crushing_strength = s.particles.crushing_strength;
     prm.breakage.weibull_modulus = s.particles.weibull_modulus;
     prm.breakage.seed = s.particles.seed;

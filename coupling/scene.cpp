@@ -356,9 +356,17 @@ Scene parse_scene(const SceneReader& reader) {
     if (s.effects.rolling_friction) s.particles.rolling = pt.choice_or("rolling", "epsd2", {"epsd2", "cdt"});
     if (pt.has("wall_friction")) s.particles.wall_friction = pt.number("wall_friction", Range{0.0, 2.0, true, true}, "");
     if (s.effects.breakage) {
-      s.particles.crushing_strength = pt.number("crushing_strength", positive, "Pa");
-      s.particles.weibull_modulus = pt.number_or("weibull_modulus", 0.0, non_negative, "");
-      s.particles.breakage_criterion = pt.choice_or("breakage_criterion", "max_normal_force", {"max_normal_force", "impact_force"});
+      s.particles.breakage_criterion =
+          pt.choice_or("breakage_criterion", "max_normal_force", {"max_normal_force", "impact_force", "impact_energy"});
+      if (s.particles.breakage_criterion == "impact_energy") {  // Vogel & Peukert 2003 (dem/breakage.hpp)
+        s.particles.impact_f_mat = pt.number("impact_f_mat", positive, "kg/(J m)");
+        s.particles.impact_xw_min = pt.number_or("impact_xw_min", 0.0, non_negative, "J m/kg");
+        s.particles.crushing_strength = pt.number_or("crushing_strength", 0.0, non_negative, "Pa");  // not read by this criterion
+        s.particles.weibull_modulus = pt.number_or("weibull_modulus", 0.0, non_negative, "");
+      } else {
+        s.particles.crushing_strength = pt.number("crushing_strength", positive, "Pa");
+        s.particles.weibull_modulus = pt.number_or("weibull_modulus", 0.0, non_negative, "");
+      }
     }
     s.particles.frame_interval = pt.number_or("frame_interval", 0.0, non_negative, "s");
     pt.finish();

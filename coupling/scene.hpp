@@ -112,7 +112,9 @@ struct ParticleSet {
   std::string rolling = "epsd2";       // epsd2 | cdt, with effects.rolling_friction
   double crushing_strength = 0.0;      // Pa, with effects.breakage: F_c = sigma_c d^2
   double weibull_modulus = 0.0;        // 0: every particle has sigma_c
-  std::string breakage_criterion = "max_normal_force";  // | impact_force (dem/breakage.hpp)
+  std::string breakage_criterion = "max_normal_force";  // | impact_force | impact_energy (dem/breakage.hpp)
+  double impact_f_mat = 0.0;           // impact_energy: Vogel & Peukert's f_Mat [kg/(J m)]
+  double impact_xw_min = 0.0;          // impact_energy: x W_m,min [J m/kg]
   double wall_friction = -1.0;         // grain-wall (bed, sides, barrier) Coulomb friction; < 0: the
                                        // mean of the materials' values (Table 1 gives none: 0.7)
   double frame_interval = 0.0;         // s between particle frames; 0: 10 per run

@@ -15,6 +15,8 @@ double uniform_from_key(std::uint64_t z) {
 
 double crushing_force(const BreakageParams& b, double diameter, std::uint64_t id) {
   if (b.criterion == BreakageCriterion::none) return std::numeric_limits<double>::infinity();
+  if (b.criterion == BreakageCriterion::impact_energy)  // Vogel & Peukert's survival exp(-sum) as a threshold
+    return -std::log(uniform_from_key(b.seed * 0xD1B54A32D192ED03ull ^ id));
   double sigma = b.crushing_strength;
   if (b.weibull_modulus > 0.0) {
     const double u = uniform_from_key(b.seed * 0xD1B54A32D192ED03ull ^ id);

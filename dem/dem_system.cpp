@@ -17,9 +17,15 @@ System::System(std::vector<Material> materials, std::vector<Wall> walls, Paramet
     if (w.material < 0 || w.material >= static_cast<int>(mats_.size()))
       throw std::invalid_argument("wall '" + w.name + "': material id " + std::to_string(w.material) +
                                   " out of range (0.." + std::to_string(mats_.size() - 1) + ")");
-  if (prm_.breakage.criterion != BreakageCriterion::none && !(prm_.breakage.crushing_strength > 0.0))
+  const auto crit = prm_.breakage.criterion;
+  if (crit == BreakageCriterion::impact_energy) {
+    if (!(prm_.breakage.f_mat > 0.0) || !(prm_.breakage.xw_min >= 0.0))
+      throw std::invalid_argument("breakage: impact_energy needs f_mat > 0 kg/(J m) and xw_min >= 0 J m/kg (got " +
+                                  std::to_string(prm_.breakage.f_mat) + ", " + std::to_string(prm_.breakage.xw_min) + ")");
+  } else if (crit != BreakageCriterion::none && !(prm_.breakage.crushing_strength > 0.0)) {
     throw std::invalid_argument("breakage: crushing_strength = " + std::to_string(prm_.breakage.crushing_strength) +
                                 " (accepted: > 0 Pa when a breakage criterion is on)");
+  }
 }
 
 std::uint64_t System::add_particle(const ParticleInit& in) {
@@ -161,11 +167,17 @@ void System::advance(int n_steps, double dt) {
 }
 
 void System::compute_forces(double dt) {
-  const bool impact = prm_.breakage.criterion == BreakageCriterion::impact_force;
+  const auto crit = prm_.breakage.criterion;
+  const int k = crit == BreakageCriterion::impact_force ? 1 : crit == BreakageCriterion::impact_energy ? 2 : 0;
+  auto run = [&]<RollingModel R>() {
+    if (k == 1) compute_forces_impl<R, 1>(dt);
+    else if (k == 2) compute_forces_impl<R, 2>(dt);
+    else compute_forces_impl<R, 0>(dt);
+  };
   switch (prm_.rolling) {
-    case RollingModel::none: impact ? compute_forces_impl<RollingModel::none, true>(dt) : compute_forces_impl<RollingModel::none, false>(dt); break;
-    case RollingModel::epsd2: impact ? compute_forces_impl<RollingModel::epsd2, true>(dt) : compute_forces_impl<RollingModel::epsd2, false>(dt); break;
-    case RollingModel::cdt: impact ? compute_forces_impl<RollingModel::cdt, true>(dt) : compute_forces_impl<RollingModel::cdt, false>(dt); break;
+    case RollingModel::none: run.template operator()<RollingModel::none>(); break;
+    case RollingModel::epsd2: run.template operator()<RollingModel::epsd2>(); break;
+    case RollingModel::cdt: run.template operator()<RollingModel::cdt>(); break;
   }
   forces_valid_ = true;
 }
@@ -184,7 +196,7 @@ void System::compute_forces(double dt) {
 // Wall loads are summed after the region over the threads' contact lists in row order. No races,
 // no atomics. (dem_system.cpp is compiled without floating-point contraction, CMakeLists.txt: a
 // reaction spelled in two branches, direct and spilled, then rounds alike.)
-template <RollingModel R, bool Impact>
+template <RollingModel R, int K>
 void System::compute_forces_impl(double dt) {
   const std::int64_t n = static_cast<std::int64_t>(p_.size());
   const int nthreads = threads_for(p_.size());
@@ -252,6 +264,12 @@ void System::compute_forces_impl(double dt) {
   const double eta_r2 = 2.0 * prm_.rolling_damping;
   const double stiffness_ratio = prm_.breakage.stiffness_ratio;  // Impact: real / simulated modulus
   const std::uint8_t* __restrict brk = p_.breakable.data();
+  // a particle's contacts combine into fn_max: the largest force, or (impact_energy) the sum of
+  // the impacts' damage, in the serial loop's order like the forces
+  auto join = [](double a, double b) {
+    if constexpr (K == 2) return a + b;
+    else return std::max(a, b);
+  };
 
 #pragma omp parallel num_threads(nthreads)
   {
@@ -300,10 +318,17 @@ void System::compute_forces_impl(double dt) {
         const Vec3 vr = vi - vj;
         const double vn = dot(vr, nrm);
         const NormalContact c = hertz_normal(pp.y_eff, pp.g_eff, pp.gn_coef, pp.gt_coef, reff, meff, dn, vn);
-        double fb = c.fn;  // breaking force (dem/breakage.hpp)
-        if constexpr (Impact) {  // the first step(s) of an impact: the overlap is within two steps of approach
+        double fb = c.fn, fbj = c.fn;  // what the breakage check takes from the contact, for i and j (dem/breakage.hpp)
+        if constexpr (K == 1) {  // the first step(s) of an impact: the overlap is within two steps of approach
           if (vn < 0.0 && (brk[i] | brk[j]) && dn < -2.0 * vn * dt)
-            fb = std::max(fb, hertz_peak_force(meff, reff, stiffness_ratio * pp.y_eff, -vn));
+            fbj = fb = std::max(fb, hertz_peak_force(meff, reff, stiffness_ratio * pp.y_eff, -vn));
+        } else if constexpr (K == 2) {  // the first step of an impact: no overlap one step before
+          fb = fbj = 0.0;
+          if (vn < 0.0 && (brk[i] | brk[j]) && dn < -vn * dt) {
+            const double e = 0.5 * meff * vn * vn;  // the collision's energy, split by compliance
+            if (brk[i]) fb = impact_damage(prm_.breakage, 2.0 * ri, pp.energy_share * e / mi);
+            if (brk[j]) fbj = impact_damage(prm_.breakage, 2.0 * rj, (1.0 - pp.energy_share) * e / mj);
+          }
         }
         const double cri = ri - 0.5 * dn, crj = rj - 0.5 * dn;
         const Vec3 wr = cri * wi + crj * wj;
@@ -325,15 +350,15 @@ void System::compute_forces_impl(double dt) {
         }
         fi += fij;
         ti += ti_c;
-        fmi = std::max(fmi, fb);
+        fmi = join(fmi, fb);
         if (j >= hi) {
-          spill.push_back({j, fb, -fij, tj_c});
+          spill.push_back({j, fbj, -fij, tj_c});
         } else if (shared[j]) {
-          replay.push_back({j, fb, -fij, tj_c});
+          replay.push_back({j, fbj, -fij, tj_c});
         } else {
           F[j] -= fij;
           TQ[j] += tj_c;
-          FNM[j] = std::max(FNM[j], fb);
+          FNM[j] = join(FNM[j], fbj);
         }
       }
       // walls: rigid, immobile; R* = r_i, m* = m_i
@@ -352,8 +377,10 @@ void System::compute_forces_impl(double dt) {
         const double vn = dot(vi, nrm);
         const NormalContact c = hertz_normal(pp.y_eff, pp.g_eff, pp.gn_coef, pp.gt_coef, ri, mi, dn, vn);
         double fb = c.fn;
-        if constexpr (Impact) {
+        if constexpr (K == 1) {
           if (vn < 0.0 && brk[i] && dn < -2.0 * vn * dt) fb = std::max(fb, hertz_peak_force(mi, ri, stiffness_ratio * pp.y_eff, -vn));
+        } else if constexpr (K == 2) {
+          fb = vn < 0.0 && brk[i] && dn < -vn * dt ? impact_damage(prm_.breakage, 2.0 * ri, pp.energy_share * 0.5 * vn * vn) : 0.0;
         }
         const double cri = ri - 0.5 * dn;
         const Vec3 vtr = vi - vn * nrm - cross(cri * wi, nrm);
@@ -367,7 +394,7 @@ void System::compute_forces_impl(double dt) {
           ti += rolling_cdt(wi, nrm, ri, pp.rolling_friction, c.fn_elastic);
         }
         fi += fw;
-        fmi = std::max(fmi, fb);
+        fmi = join(fmi, fb);
         hits.push_back({k, fw});
       }
       if (shared[i]) {
@@ -375,7 +402,7 @@ void System::compute_forces_impl(double dt) {
       } else {
         F[i] += fi;
         TQ[i] += ti;
-        FNM[i] = std::max(FNM[i], fmi);
+        FNM[i] = join(FNM[i], fmi);
       }
     }
     contacts_thread_[t] = ncontact;
@@ -390,12 +417,12 @@ void System::compute_forces_impl(double dt) {
         if (sp.j < lo || sp.j >= hi) continue;
         F[sp.j] += sp.f;
         TQ[sp.j] += sp.t;
-        FNM[sp.j] = std::max(FNM[sp.j], sp.fn);
+        FNM[sp.j] = join(FNM[sp.j], sp.fn);
       }
     for (const Spill& sp : replay_[t]) {
       F[sp.j] += sp.f;
       TQ[sp.j] += sp.t;
-      FNM[sp.j] = std::max(FNM[sp.j], sp.fn);
+      FNM[sp.j] = join(FNM[sp.j], sp.fn);
     }
   }
 
@@ -423,9 +450,17 @@ void System::apply_breakage() {
   const std::size_t n = p_.size();
   // impact_force compares the forces as they are (the impact peaks are already at the real stiffness)
   const double fs = prm_.breakage.criterion == BreakageCriterion::max_normal_force ? prm_.breakage.force_scale : 1.0;
+  const bool energy = prm_.breakage.criterion == BreakageCriterion::impact_energy;
   std::vector<std::uint8_t> keep;
   for (std::size_t i = 0; i < n; ++i) {
-    if (!p_.breakable[i] || !(fs * p_.fn_max[i] > p_.crush_force[i])) continue;
+    if (!p_.breakable[i]) continue;
+    if (energy) {  // this step's impacts spend the grain's threshold (dem/breakage.hpp)
+      if (!(p_.fn_max[i] > 0.0)) continue;
+      p_.crush_force[i] -= p_.fn_max[i];
+      if (p_.crush_force[i] > 0.0) continue;
+    } else if (!(fs * p_.fn_max[i] > p_.crush_force[i])) {
+      continue;
+    }
     if (keep.empty()) keep.assign(n, 1);
     keep[i] = 0;
     BreakageEvent e;

@@ -106,7 +106,9 @@ class System {
 
  private:
   void compute_forces(double dt);
-  template <RollingModel R, bool Impact>
+  // K: what a contact hands the breakage check (dem/breakage.hpp): 0 its normal force, 1 also the
+  // Hertz peak of an impact (impact_force), 2 the damage of an impact (impact_energy)
+  template <RollingModel R, int K>
   void compute_forces_impl(double dt);
   void rebuild();
   void apply_breakage();

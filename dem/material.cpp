@@ -103,6 +103,7 @@ PairProperties combine(const Material& a, const Material& b, double young_scale)
   const double ya = a.young * young_scale, yb = b.young * young_scale;
   PairProperties p;
   p.y_eff = 1.0 / ((1.0 - a.poisson * a.poisson) / ya + (1.0 - b.poisson * b.poisson) / yb);
+  p.energy_share = (1.0 - a.poisson * a.poisson) / ya * p.y_eff;
   p.g_eff = 1.0 / (2.0 * (2.0 - a.poisson) * (1.0 + a.poisson) / ya + 2.0 * (2.0 - b.poisson) * (1.0 + b.poisson) / yb);
   p.restitution = 0.5 * (a.restitution + b.restitution);
   p.friction = 0.5 * (a.friction + b.friction);

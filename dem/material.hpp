@@ -44,6 +44,11 @@ struct PairProperties {
   // i.e. gn_coef = -2 sqrt(5/6) beta sqrt(2 Y*), gt_coef = -2 sqrt(5/6) beta sqrt(8 G*).
   double gn_coef = 0.0;
   double gt_coef = 0.0;
+  // The share of a collision's energy stored in the first body (a) of the pair at the peak:
+  // (1-nu_a^2)/Y_a Y*, the elastic compliances in series (Hertz: each body's approach is its
+  // compliance's share of the total; the energy follows the same split). 1/2 for like materials,
+  // -> 1 against a much stiffer wall (impact_energy breakage, dem/breakage.hpp)
+  double energy_share = 0.5;
 };
 
 // Combines two materials; `young_scale` multiplies both Young's moduli (the scene's documented

@@ -202,3 +202,90 @@ TEST(Breakage, WeibullStrengthsReproducible) {
   b.criterion = dem::BreakageCriterion::none;
   EXPECT_TRUE(std::isinf(dem::crushing_force(b, d, 5)));
 }
+
+// impact_energy (dem/breakage.hpp, Vogel & Peukert 2003): 400 breakable grains, far apart, hit the
+// bed once at v0 (no gravity). Each takes the mass-specific energy W = s v0^2 / 2 (s the grain's
+// share of the collision energy against the steel bed, 0.9997) and breaks when its threshold
+// T = -ln u lies below D = f_Mat x (W - W_min): the broken fraction is 1 - exp(-D) within the binomial
+// scatter, and each grain's fate follows its own T (within 2% of D: the approach speed at the
+// contact's first step differs from v0 by that step's deceleration). The same at the real stiffness
+// and at young_scale 1e-3 (the softened contact lasts 16 times longer; its energy is the same).
+TEST(Breakage, ImpactEnergyBreaksWithVogelPeukertsProbability) {
+  const Table1 t1;
+  const auto& mats = t1.mats;
+  const int B = t1.B, W = t1.W;
+  const double rb = 0.006, v0 = 2.0, x = 2 * rb;
+  const double share = dem::PairTable(mats)(B, W).energy_share;
+  EXPECT_NEAR(share, (1 / 70e6) / (1 / 70e6 + 1 / 200e9), 1e-12);
+  const double w = share * 0.5 * v0 * v0, w_min = 0.4 * w;
+  dem::BreakageParams bp;
+  bp.criterion = dem::BreakageCriterion::impact_energy;
+  bp.xw_min = w_min * x;
+  bp.f_mat = std::log(2.0) / (x * (w - w_min));  // D = ln 2: half of them break
+  bp.seed = 7;
+  const double D = dem::impact_damage(bp, x, w);
+  ASSERT_NEAR(D, std::log(2.0), 1e-12);
+  EXPECT_EQ(dem::impact_damage(bp, x, 0.99 * w_min), 0.0);  // below the threshold energy: nothing
+  for (const double s_young : {1.0, 1e-3}) {
+    dem::Parameters prm;
+    prm.gravity = {0, 0, 0};
+    prm.young_scale = s_young;
+    prm.breakage = bp;
+    prm.time_step.expected_impact_speed = v0;
+    dem::System s(mats, {dem::make_plane("bed", {0, 0, 0}, {0, 0, 1}, W)}, prm);
+    const int n = 400;
+    for (int k = 0; k < n; ++k) s.add_particle({{3 * x * (k % 20), 3 * x * (k / 20), rb + 1e-5}, rb, B, true, {0, 0, -v0}});
+    const double dt = s_young == 1.0 ? 2e-7 : 2e-6;
+    std::set<std::uint64_t> broken;
+    for (int k = 0; k < 4000; ++k) {  // 0.8 / 8 ms: the whole contact, and the rebound
+      s.step(dt);
+      for (const auto& e : s.take_breakage_events()) broken.insert(e.id);
+    }
+    const double p = 1.0 - std::exp(-D), se = std::sqrt(p * (1 - p) / n);
+    const double frac = double(broken.size()) / n;
+    std::printf("[breakage] impact_energy, young_scale %g: %zu of %d broke (%.3f; 1 - exp(-D) = %.3f +- %.3f)\n", s_young,
+                broken.size(), n, frac, p, se);
+    EXPECT_NEAR(frac, p, 4 * se);
+    int misplaced = 0;
+    for (std::uint64_t id = 0; id < std::uint64_t(n); ++id) {
+      const double T = dem::crushing_force(bp, x, id);
+      if (T < 0.98 * D && !broken.count(id)) ++misplaced;
+      if (T > 1.02 * D && broken.count(id)) ++misplaced;
+    }
+    EXPECT_EQ(misplaced, 0);
+  }
+}
+
+// A resting load breaks nothing under impact_energy: a coarse sphere of 6 times the grain's mass
+// set down on it (no approach speed), with f_Mat such that an impact at 0.5 m/s spends about 90
+// thresholds. The same sphere arriving at 0.5 m/s breaks it.
+TEST(Breakage, ImpactEnergySparesAGrainUnderAStaticLoad) {
+  const Table1 t1;
+  const auto& mats = t1.mats;
+  const int U = t1.U, B = t1.B, W = t1.W;
+  const double rb = 0.006, ru = 0.01, x = 2 * rb, v_hit = 0.5;
+  dem::BreakageParams bp;
+  bp.criterion = dem::BreakageCriterion::impact_energy;
+  bp.xw_min = 0.01 * x;  // W_m,min = 0.01 J/kg: 0.14 m/s
+  bp.f_mat = 50.0 / (x * (0.5 * 0.5 * v_hit * v_hit - 0.01));
+  for (const double v0 : {0.0, v_hit}) {
+    dem::Parameters prm;
+    prm.young_scale = 1e-3;
+    prm.breakage = bp;
+    prm.time_step.expected_impact_speed = 1.0;
+    dem::System s(mats, {dem::make_plane("bed", {0, 0, 0}, {0, 0, 1}, W)}, prm);
+    s.add_particle({{0, 0, rb}, rb, B, true});
+    s.add_particle({{0, 0, 2 * rb + ru + (v0 > 0 ? 1e-4 : 0.0)}, ru, U, false, {0, 0, -v0}});
+    s.advance(20000, 5e-6);  // 0.1 s: the pair settles onto the bed and rings down
+    EXPECT_EQ(s.broken_volume() > 0.0, v0 > 0.0) << "dropped at " << v0 << " m/s";
+    if (v0 == 0.0) {  // the load is there: the coarse sphere rests on the grain, pressing into it
+      const auto& P = s.particles();
+      for (std::size_t i = 0; i < P.size(); ++i)
+        if (!P.breakable[i]) {
+          EXPECT_LT(P.x[i].z, 2 * rb + ru - 1e-6);
+          EXPECT_GT(P.x[i].z, 2 * rb + ru - 2e-3);
+          std::printf("[breakage] resting sphere: z - (2 rb + ru) = %.3g m, v = (%.3g, %.3g, %.3g) m/s\n", P.x[i].z - (2 * rb + ru), P.v[i].x, P.v[i].y, P.v[i].z);
+        }
+    }
+  }
+}

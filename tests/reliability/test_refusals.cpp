@@ -94,6 +94,14 @@ std::vector<Refusal> refusals() {
        {"key 'particles'", "given, but effects.particles = false"}},
       {"coupling_table_without_coupling", dem + "\n[coupling]\nsubcells = 3\n",
        {"key 'coupling'", "does not couple a fluid with particles"}},
+      // breakage by impact energy (dem/breakage.hpp): its material constant is required, and
+      // the force criteria refuse its keys
+      {"impact_energy_without_f_mat",
+       with(mini, "crushing_strength = 1.0e4\n", "breakage_criterion = \"impact_energy\"\n"),
+       {"key 'particles.impact_f_mat'", "missing"}},
+      {"impact_f_mat_with_a_force_criterion",
+       with(mini, "crushing_strength = 1.0e4\n", "crushing_strength = 1.0e4\nimpact_f_mat = 10.0\n"),
+       {"particles.impact_f_mat", "unknown key"}},
       {"particles_without_channel", with(dem, "[channel]", "[unused_channel]"),
        {"key 'channel'", "particles need the [channel] geometry", "packing = \"lattice\""}},
   };
