@@ -191,10 +191,17 @@ def sweep_plots(d):
     if views:
         ncol = 2 if len(views) > 1 else 1
         nrow = (len(views) + ncol - 1) // ncol
-        fig, axs = plt.subplots(nrow, ncol, figsize=(7 * ncol, 2.4 * nrow), squeeze=False)
+        fig, axs = plt.subplots(nrow, ncol, figsize=(6.5 * ncol, 3.6 * nrow), squeeze=False)
         for a, (c, f) in zip(axs.flat, views):
             tf = draw_side_view(a, f)
             a.set_title("case %d, t = %.2f s" % (c, tf), fontsize=9)
+        # one extent for every case, so that the deposits compare at a glance
+        used = list(axs.flat)[:len(views)]
+        x0 = min(a.dataLim.x0 for a in used); x1 = max(a.dataLim.x1 for a in used)
+        z1 = max(a.dataLim.y1 for a in used)
+        for a in used:
+            a.set_xlim(x0 - 0.02, x1 + 0.02)
+            a.set_ylim(0.0, z1 + 0.02)
         for a in list(axs.flat)[len(views):]:
             a.axis("off")
         fig.suptitle("side views (seed Fig. 3): unbreakable grey, breakable orange")
