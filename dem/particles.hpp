@@ -29,7 +29,9 @@ struct Particles {
   // state
   std::vector<Vec3> x, v, omega;
   // per-step results: contact + body + external force and torque, and the largest normal
-  // contact force this particle felt in the last force evaluation
+  // contact force this particle felt in the last force evaluation (impact_energy breakage: the
+  // summed damage of that evaluation's impacts, dem/breakage.hpp; crush_force then holds the
+  // threshold still to spend)
   std::vector<Vec3> force, torque;
   std::vector<double> fn_max;
   // external force/torque (e.g. fluid, from coupling), held constant over DEM sub-steps until
