@@ -27,6 +27,7 @@ FinesModel::FinesModel(const lbm::Geometry& geometry, const std::vector<lbm::Spa
     scale_.assign(grid_.cells(), 0.0);
     mark_.assign(grid_.cells(), 0);
     bulk_.assign(grid_.cells(), 0);
+    wall_links_.assign(grid_.cells(), 0);
     std::ptrdiff_t off[lbm::d3q19::Q], lo = 0, hi = 0;
     for (int i = 0; i < lbm::d3q19::Q; ++i) {
       const auto& c = lbm::d3q19::c[i];
@@ -40,12 +41,15 @@ FinesModel::FinesModel(const lbm::Geometry& geometry, const std::vector<lbm::Spa
       for (std::uint32_t k = 0; k < sp.length; ++k) {
         const std::size_t cell = sp.start + k;
         bool all = geo_.wall(cell) == lbm::Geometry::kFluid, direct = true;
+        std::uint32_t walls = 0;
         for (int i = 1; i < lbm::d3q19::Q; ++i) {
           const auto w = geo_.wall(std::size_t(std::ptrdiff_t(cell) + off[i]));
           all = all && w == lbm::Geometry::kFluid;
           direct = direct && w != lbm::Geometry::kPeriodic;
+          if (w != lbm::Geometry::kFluid && w != lbm::Geometry::kPeriodic) walls |= 1u << (i - 1);
         }
         bulk_[cell] = all ? kBulk : (direct ? kDirect : kImage);
+        wall_links_[cell] = walls;
       }
   }
 }

@@ -154,9 +154,10 @@ class FinesModel {
   // that is not a wall is the cell at its offset (no periodic image); kImage, some neighbour is one
   enum : std::uint8_t { kImage = 0, kDirect = 1, kBulk = 2 };
   std::vector<std::uint8_t> bulk_;
+  // transport, per kDirect cell: bit i-1 set where link i ends in a wall (static; a wall link
+  // carries no flux), so that a cell beside a wall needs no geometry lookups per link
+  std::vector<std::uint32_t> wall_links_;
   std::size_t off_min_ = 0, off_max_ = 0;  // transport: -min and max of the 18 neighbour offsets
-  std::vector<std::ptrdiff_t> link_nb_;  // transport scratch: per work-list cell and link, the neighbour (-1: none)
-  std::vector<double> link_phi_;       // transport scratch: ... and the link's mass flux
   std::vector<std::size_t> seeded_, seeded_now_;   // seed: cells of the last / current region
   std::vector<std::pair<std::size_t, std::uint32_t>> covered_prev_;  // spans of the last coverage (efrac_ reset)
   lbm::OrderedCollect<std::size_t> collect_;        // transport: ordered parallel filters (scratch)

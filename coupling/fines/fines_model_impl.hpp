@@ -47,6 +47,22 @@ double fluid_share(const Fluid& f, std::size_t cell) {
 }
 }  // namespace hooks
 
+namespace detail {
+// The fines leaving each of a chunk's n cells over its outflowing links:
+// out[k] = sum_i max(phi_i[k], 0) conc[k], links in order 1..18, each product rounded before it
+// is added (no fused multiply-add, as one cell's own loop: the same bits), vectorised over the
+// chunk. phi_i[k] is ph[(i - 1) kChunk + k].
+template <std::size_t kChunk, int L>
+[[gnu::optimize("fp-contract=off")]] void chunk_outflows_impl(const double* __restrict ph, const double* __restrict conc,
+                                                                double* __restrict out, std::size_t n) {
+  for (std::size_t k = 0; k < n; ++k) out[k] = 0.0;
+  for (int i = 0; i < L; ++i) {
+    const double* __restrict p = ph + std::size_t(i) * kChunk;
+    for (std::size_t k = 0; k < n; ++k) out[k] = out[k] + std::max(p[k], 0.0) * conc[k];
+  }
+}
+}  // namespace detail
+
 template <class Fluid>
 void FinesModel::push(Fluid& fluid, std::size_t cell, double v) {
   // Eq. 2-3 for a cell holding fines; a cell without fines is the original fluid (M = 1 exactly,
@@ -228,19 +244,20 @@ void FinesModel::transport(Fluid& fluid) {
   }
   const std::size_t nt = touched_.size();
   constexpr int L = Q - 1;  // links per cell
-  // The work list in chunks of kChunk cells; a chunk's fluxes are stored link by link
-  // (lphi[(chunk L + i) kChunk + position]), so that over each run of consecutive cells a link's
-  // flux is a difference of two contiguous population streams (vectorised, prefetched), where a cell
-  // by cell loop reads 36 streams at once. A cell's sums still take its links in order 1..18, the
-  // same arithmetic as the cell by cell loop; the compiler's contraction into fused multiply-adds
-  // differs between the two loops, so a cell's update agrees with the cell by cell loop's to
-  // round-off (session 27, on the slope case: within 2.4 ulp of its terms' magnitude).
+  // The work list in chunks of kChunk cells; a chunk's fluxes are laid out link by link
+  // (ph[(i - 1) kChunk + position]), so that over each run of consecutive cells a link's flux is a
+  // difference of two contiguous population streams (vectorised), where a cell by cell loop reads
+  // 36 streams at once. Both passes compute them again per chunk (cache-resident scratch) rather
+  // than keep all of the work list's (18 doubles a cell written and read back through memory:
+  // session 29, 1.15x slower on the slope case). A cell's sums still take its links in order
+  // 1..18, the same arithmetic as the cell by cell loop; the compiler's contraction into fused
+  // multiply-adds differs between the two loops, so a cell's update agrees with the cell by cell
+  // loop's to round-off (session 27, on the slope case: within 2.4 ulp of its terms' magnitude).
   constexpr std::size_t kChunk = 128;
+  auto chunk_outflows = [](const double* ph, const double* conc, double* out, std::size_t n) {
+    detail::chunk_outflows_impl<kChunk, L>(ph, conc, out, n);
+  };
   const std::size_t nchunks = (nt + kChunk - 1) / kChunk;
-  if (link_phi_.size() < nchunks * L * kChunk) link_phi_.resize(nchunks * L * kChunk);
-  if (link_nb_.size() < nt * L) link_nb_.resize(nt * L);
-  std::ptrdiff_t* __restrict lnb = link_nb_.data();
-  double* __restrict lphi = link_phi_.data();
   const std::size_t* __restrict list = touched_.data();
   // the runs of consecutive cells in a chunk: f(first list position, its cell, length)
   auto for_runs = [list, nt](std::size_t c, auto&& f) {
@@ -255,14 +272,24 @@ void FinesModel::transport(Fluid& fluid) {
   // a liquid cell whose 18 neighbours are interior fluid cells: every link's flux is the plain
   // population difference to the cell at its offset
   auto plain = [&](std::size_t cell) { return bulk[cell] == kBulk && hooks::full_links(fluid, cell); };
-  // pass 1: each link's flux (and, next to a periodic image, its neighbour) kept for pass 2, and
-  // for a cell holding fines its concentration per unit mass times the outflow limiter
-#pragma omp parallel for schedule(static) if (nt > p_.parallel_cells)
-  for (std::size_t c = 0; c < nchunks; ++c) {
-    double* __restrict ph = lphi + c * L * kChunk;
+  // Chunk c's link fluxes into ph (link i of position k at ph[(i - 1) kChunk + k]) and, for a cell
+  // next to a periodic image, its neighbours into nbs (same layout). Both passes take them from
+  // here, the same bits twice: recomputing them from the populations reads less memory than
+  // keeping every link's flux of the work list between the passes.
+  auto chunk_fluxes = [&](std::size_t c, double* __restrict ph, std::ptrdiff_t* __restrict nbs) {
     // the plain difference for every cell of a run (a cell that is not plain takes its own below)
     for_runs(c, [&](std::size_t a, std::size_t cell0, std::size_t n) {
       double* __restrict dst = ph + (a - c * kChunk);
+      // A run is short (about 30 cells on the slope case), too short for the hardware
+      // prefetchers to pick up its 36 streams: all of its lines are requested first
+      for (int i = 1; i < Q; ++i) {
+        const char* pa = reinterpret_cast<const char*>(&P[i][0] + cell0);
+        const char* pb = reinterpret_cast<const char*>(&P[opp[i]][0] + (cell0 + off[i]));
+        for (std::size_t o = 0; o < n * sizeof(P[0][0]) + 63; o += 64) {
+          __builtin_prefetch(pa + o);
+          __builtin_prefetch(pb + o);
+        }
+      }
       for (int i = 1; i < Q; ++i) {
         const auto* __restrict pi = &P[i][0] + cell0;
         const auto* __restrict po = &P[opp[i]][0] + (cell0 + off[i]);
@@ -273,25 +300,59 @@ void FinesModel::transport(Fluid& fluid) {
     const std::size_t k1 = std::min(nt, (c + 1) * kChunk);
     for (std::size_t k = c * kChunk; k < k1; ++k) {
       const std::size_t cell = list[k], kk = k - c * kChunk;
-      if (!plain(cell)) {
-        const bool image = bulk[cell] == kImage;  // neighbours stored for pass 2
+      if (bulk[cell] == kImage) {
+        // a periodic image among the neighbours: each link resolved
         for (int i = 1; i < Q; ++i) {
           const std::ptrdiff_t n = resolve(cell + off[i]);
-          if (image) lnb[k * L + i - 1] = n;
+          nbs[std::size_t(i - 1) * kChunk + kk] = n;
           ph[std::size_t(i - 1) * kChunk + kk] = n < 0 ? 0.0 : flux(cell, i, std::size_t(n));
         }
+      } else if (!plain(cell)) {
+        // beside a wall, or an interface cell: every neighbour is the cell at its offset, so a
+        // link's flux is the run's difference above times the link weight, and none over a wall
+        // link (wall_links_, static): flux(), without the geometry lookups, to the same bits
+        const std::uint32_t walls = wall_links_[cell];
+        const bool full = hooks::full_links(fluid, cell);
+        for (int i = 1; i < Q; ++i) {
+          double& p = ph[std::size_t(i - 1) * kChunk + kk];
+          if ((walls >> (i - 1)) & 1u) {
+            p = 0.0;
+          } else if (!full) {
+            const double w = hooks::link_weight(fluid, cell, cell + off[i]);
+            p = w == 0.0 ? 0.0 : w * p;
+          }
+        }
       }
-      scale_[cell] = 0.0;
+    }
+  };
+  // pass 1: for a cell holding fines its concentration per unit mass times the outflow limiter
+#pragma omp parallel for schedule(static) if (nt > p_.parallel_cells)
+  for (std::size_t c = 0; c < nchunks; ++c) {
+    alignas(64) double ph[L * kChunk];
+    std::ptrdiff_t nbs[L * kChunk];
+    chunk_fluxes(c, ph, nbs);
+    const std::size_t k1 = std::min(nt, (c + 1) * kChunk);
+    // the concentration per unit mass of a cell holding fines (0: none, or no fluid to carry them)
+    double conc[kChunk];
+    for (std::size_t k = c * kChunk; k < k1; ++k) {
+      const std::size_t cell = list[k], kk = k - c * kChunk;
+      conc[kk] = 0.0;
       if (!(vf_[cell] > 0.0)) continue;
       const double mass = hooks::cell_mass(fluid, cell);
       if (!(mass > 0.0)) continue;  // no fluid here (free surface): nothing flows out
-      const double conc = vf_[cell] / mass;
-      // the outflows (an inflow adds a zero: the same sum as a branch on the sign)
-      double out = 0.0;
-      for (int i = 0; i < L; ++i) out += std::max(ph[std::size_t(i) * kChunk + kk], 0.0) * conc;
-      if (std::isfinite(out) && std::isfinite(conc)) {
-        const double lim = out > vf_[cell] ? vf_[cell] / out : 1.0;
-        scale_[cell] = conc * lim;  // fines per unit mass leaving the cell
+      conc[kk] = vf_[cell] / mass;
+    }
+    // the outflows of the chunk's cells, all at once (an inflow adds a zero: the same sum as a
+    // branch on the sign)
+    double out[kChunk];
+    chunk_outflows(ph, conc, out, k1 - c * kChunk);
+    for (std::size_t k = c * kChunk; k < k1; ++k) {
+      const std::size_t cell = list[k], kk = k - c * kChunk;
+      scale_[cell] = 0.0;
+      if (conc[kk] == 0.0) continue;
+      if (std::isfinite(out[kk]) && std::isfinite(conc[kk])) {
+        const double lim = out[kk] > vf_[cell] ? vf_[cell] / out[kk] : 1.0;
+        scale_[cell] = conc[kk] * lim;  // fines per unit mass leaving the cell
       } else {
         // a nearly empty interface cell (mass ~1e-318 against its fines: conc overflows, and
         // conc * lim would be inf * 0): the limiter binds, all its fines leave over its outflow
@@ -307,10 +368,12 @@ void FinesModel::transport(Fluid& fluid) {
   // link's sign: the outflow part takes the cell's own limited concentration, the inflow part its
   // neighbour's, and the other part adds a zero (the same sum as the branches: scale_ is finite).
   // Over a run the neighbour is the cell at the link's offset (a wall link has no flux and a wall
-  // no scale); a cell next to a periodic image takes its stored neighbours instead.
+  // no scale); a cell next to a periodic image takes its resolved neighbours instead.
 #pragma omp parallel for schedule(static) if (nt > p_.parallel_cells)
   for (std::size_t c = 0; c < nchunks; ++c) {
-    const double* __restrict ph = lphi + c * L * kChunk;
+    alignas(64) double ph[L * kChunk];
+    std::ptrdiff_t nbs[L * kChunk];
+    chunk_fluxes(c, ph, nbs);
     double dv[kChunk];
     for_runs(c, [&](std::size_t a, std::size_t cell0, std::size_t n) {
       double* __restrict d = dv + (a - c * kChunk);
@@ -335,7 +398,7 @@ void FinesModel::transport(Fluid& fluid) {
         d = 0.0;
         for (int i = 0; i < L; ++i) {
           const double phi = ph[std::size_t(i) * kChunk + kk];
-          const std::ptrdiff_t n = lnb[k * L + i];
+          const std::ptrdiff_t n = nbs[std::size_t(i) * kChunk + kk];
           d = d - std::max(phi, 0.0) * own;
           d = d + std::max(-phi, 0.0) * scale_[n < 0 ? cell : std::size_t(n)];
         }
