@@ -157,6 +157,8 @@ class FinesModel {
   // transport, per kDirect cell: bit i-1 set where link i ends in a wall (static; a wall link
   // carries no flux), so that a cell beside a wall needs no geometry lookups per link
   std::vector<std::uint32_t> wall_links_;
+  std::vector<double> link_phi_;         // transport scratch: per chunk of the work list, each link's mass flux
+  std::vector<std::ptrdiff_t> link_nb_;  // ... and, next to a periodic image, its neighbour (-1: none)
   std::size_t off_min_ = 0, off_max_ = 0;  // transport: -min and max of the 18 neighbour offsets
   std::vector<std::size_t> seeded_, seeded_now_;   // seed: cells of the last / current region
   std::vector<std::pair<std::size_t, std::uint32_t>> covered_prev_;  // spans of the last coverage (efrac_ reset)

@@ -244,15 +244,15 @@ void FinesModel::transport(Fluid& fluid) {
   }
   const std::size_t nt = touched_.size();
   constexpr int L = Q - 1;  // links per cell
-  // The work list in chunks of kChunk cells; a chunk's fluxes are laid out link by link
-  // (ph[(i - 1) kChunk + position]), so that over each run of consecutive cells a link's flux is a
-  // difference of two contiguous population streams (vectorised), where a cell by cell loop reads
-  // 36 streams at once. Both passes compute them again per chunk (cache-resident scratch) rather
-  // than keep all of the work list's (18 doubles a cell written and read back through memory:
-  // session 29, 1.15x slower on the slope case). A cell's sums still take its links in order
-  // 1..18, the same arithmetic as the cell by cell loop; the compiler's contraction into fused
-  // multiply-adds differs between the two loops, so a cell's update agrees with the cell by cell
-  // loop's to round-off (session 27, on the slope case: within 2.4 ulp of its terms' magnitude).
+  // The work list in chunks of kChunk cells; a chunk's fluxes are stored link by link
+  // (lphi[(chunk L + i) kChunk + position]), so that over each run of consecutive cells a link's
+  // flux is a difference of two contiguous population streams (vectorised), where a cell by cell
+  // loop reads 36 streams at once. Pass 2 reads them back (session 29: recomputing them per chunk
+  // instead, with the same prefetch, was 11-16% slower on 2 threads, 7% faster on one). A cell's
+  // sums still take its links in order 1..18, the same arithmetic as the cell by cell loop; the
+  // compiler's contraction into fused multiply-adds differs between the two loops, so a cell's
+  // update agrees with the cell by cell loop's to round-off (session 27, on the slope case: within
+  // 2.4 ulp of its terms' magnitude).
   constexpr std::size_t kChunk = 128;
   auto chunk_outflows = [](const double* ph, const double* conc, double* out, std::size_t n) {
     detail::chunk_outflows_impl<kChunk, L>(ph, conc, out, n);
@@ -273,9 +273,7 @@ void FinesModel::transport(Fluid& fluid) {
   // population difference to the cell at its offset
   auto plain = [&](std::size_t cell) { return bulk[cell] == kBulk && hooks::full_links(fluid, cell); };
   // Chunk c's link fluxes into ph (link i of position k at ph[(i - 1) kChunk + k]) and, for a cell
-  // next to a periodic image, its neighbours into nbs (same layout). Both passes take them from
-  // here, the same bits twice: recomputing them from the populations reads less memory than
-  // keeping every link's flux of the work list between the passes.
+  // next to a periodic image, its neighbours into nbs (same layout), kept for pass 2.
   auto chunk_fluxes = [&](std::size_t c, double* __restrict ph, std::ptrdiff_t* __restrict nbs) {
     // the plain difference for every cell of a run (a cell that is not plain takes its own below)
     for_runs(c, [&](std::size_t a, std::size_t cell0, std::size_t n) {
@@ -326,11 +324,14 @@ void FinesModel::transport(Fluid& fluid) {
     }
   };
   // pass 1: for a cell holding fines its concentration per unit mass times the outflow limiter
+  if (link_phi_.size() < nchunks * L * kChunk) link_phi_.resize(nchunks * L * kChunk);
+  if (link_nb_.size() < nchunks * L * kChunk) link_nb_.resize(nchunks * L * kChunk);
+  double* __restrict lphi = link_phi_.data();
+  std::ptrdiff_t* __restrict lnb = link_nb_.data();
 #pragma omp parallel for schedule(static) if (nt > p_.parallel_cells)
   for (std::size_t c = 0; c < nchunks; ++c) {
-    alignas(64) double ph[L * kChunk];
-    std::ptrdiff_t nbs[L * kChunk];
-    chunk_fluxes(c, ph, nbs);
+    double* __restrict ph = lphi + c * L * kChunk;
+    chunk_fluxes(c, ph, lnb + c * L * kChunk);
     const std::size_t k1 = std::min(nt, (c + 1) * kChunk);
     // the concentration per unit mass of a cell holding fines (0: none, or no fluid to carry them)
     double conc[kChunk];
@@ -371,9 +372,8 @@ void FinesModel::transport(Fluid& fluid) {
   // no scale); a cell next to a periodic image takes its resolved neighbours instead.
 #pragma omp parallel for schedule(static) if (nt > p_.parallel_cells)
   for (std::size_t c = 0; c < nchunks; ++c) {
-    alignas(64) double ph[L * kChunk];
-    std::ptrdiff_t nbs[L * kChunk];
-    chunk_fluxes(c, ph, nbs);
+    const double* __restrict ph = lphi + c * L * kChunk;
+    const std::ptrdiff_t* __restrict nbs = lnb + c * L * kChunk;
     double dv[kChunk];
     for_runs(c, [&](std::size_t a, std::size_t cell0, std::size_t n) {
       double* __restrict d = dv + (a - c * kChunk);

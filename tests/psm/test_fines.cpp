@@ -252,9 +252,10 @@ TEST(PsmFines, TransportIntervalTakesKStepsOfFluxAtOnce) {
     const double cu = c[0] * u[0] + c[1] * u[1] + c[2] * u[2];
     if (cu > 0.0) S += 6.0 * lbm::d3q19::w[i] * cu * c[0] * c[0];
   }
-  // 8 steps place the blob (every interval divides 8), then 96 steps of transport
+  // 8 steps place the blob (every interval divides 8), then 96 steps of transport; k = 8 is the
+  // main job's interval (upwind Courant number k |u_x| = 0.4 here)
   const int n0 = 8, n1 = 104;
-  for (const int k : {1, 2, 4}) {
+  for (const int k : {1, 2, 4, 8}) {
     const Moments a = advected_blob(k, n0, u), b = advected_blob(k, n1, u);
     const double steps = n1 - n0;
     EXPECT_NEAR(b.volume, a.volume, 1e-13 * a.volume) << "k = " << k;
